@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The verification suite: installs missing packages, builds Release, runs the verification
+# cases (label fast by default; --full adds the slow studies) and renders report/REPORT.md with
+# its plots from the results the cases wrote.
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+labels="fast"
+for a in "$@"; do
+  case "$a" in
+    --full) labels="fast|slow" ;;
+    -h|--help) echo "usage: ci/verify.sh [--full]"; exit 0 ;;
+    *) echo "unknown option $a" >&2; exit 2 ;;
+  esac
+done
+"$root/ci/build.sh" || exit 1
+py="$("$root/ci/python.sh")" || exit 1
+cd "$root/build"
+rm -rf results && mkdir -p results
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}"
+ctest -L "$labels" --output-on-failure -j "${LBDEM_CTEST_JOBS:-2}" -O ctest.log
+status=$?
+"$py" "$root/ci/report.py" --results "$root/build/results" --out "$root/report" \
+  --labels "$labels" --ctest-log "$root/build/ctest.log" || status=1
+echo "report: $root/report/REPORT.md"
+exit $status

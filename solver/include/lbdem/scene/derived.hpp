@@ -1,0 +1,46 @@
+#pragma once
+// Derived parameters of a scene (what `lbdem check` prints) and the stability rules that
+// reject a scene before it runs (SPEC.md §2, §6).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lbdem/scene/scene.hpp"
+#include "lbdem/units/units.hpp"
+
+namespace lbdem {
+
+struct DerivedParameters {
+  // fluid (present when the scene has a fluid)
+  std::optional<Units> units;
+  double tau = 0.0;                // relaxation time (BGK; TRT: τ⁺)
+  double nu_lattice = 0.0;         // lattice viscosity (τ − ½)/3
+  int nx = 0, ny = 0;              // lattice size
+  double expected_max_velocity = 0.0;  // [m/s]
+  double mach = 0.0;               // u_max / c_s
+  double reynolds = 0.0;           // u_max · L / ν with L the grain diameter (or channel width)
+  double body_acceleration_lattice[2] = {0.0, 0.0};
+  double grain_diameter_cells = 0.0;  // largest grain, in lattice units
+  // solids
+  std::size_t particle_count = 0;
+  double dem_critical_dt = 0.0;    // min over particles of √(m/kn) [s] (paper §4.2)
+  double contact_duration = 0.0;   // π √(m*/kn) [s] for two equal smallest discs
+  double dem_dt = 0.0;             // [s]
+  int dem_substeps = 1;            // DEM sub-steps per LBM step
+  double steps_per_contact = 0.0;  // contact_duration / dem_dt
+  double inertial_number = 0.0;    // I = γ̇ d / √(p/ρs) of the fastest loading stage (0 if none)
+  double memory_bytes = 0.0;       // estimate
+  std::vector<std::string> notes;  // human-readable remarks
+};
+
+/// Computes the derived parameters. Throws SceneError for inconsistent input.
+DerivedParameters derive(const Scene& scene);
+
+/// Applies the stability rules (τ margin, Mach, DEM step, overlaps, geometry, measured LBM
+/// stability map). Throws SceneError naming the JSON path and the rule.
+void check_stability(const Scene& scene, const DerivedParameters& d);
+
+/// The table `lbdem check` prints.
+std::string format_derived(const Scene& scene, const DerivedParameters& d);
+
+}  // namespace lbdem

@@ -1,0 +1,219 @@
+#pragma once
+// Scene format v1: the in-memory form of a scene file (JSON, SI units). Every field here is in
+// SI; conversion to lattice units happens once, in lbdem::Units (built by derive()).
+// The JSON reference with one example per feature is scenes/README.md.
+//
+// Sections are optional where a scene may not need them: a scene without "fluid" allocates no
+// lattice, a scene without "solids" runs no contact search, no "bonds" means no bond pass.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace lbdem {
+
+using Vec2 = std::array<double, 2>;
+
+inline constexpr int kSchemaVersion = 1;
+
+// ---------------------------------------------------------------- fluid (SPEC.md §1.1)
+enum class CollisionOperator { BGK, TRT, MRT };
+enum class Precision { Double, Float };
+
+/// Boundary condition on one side of the box.
+struct FluidBoundary {
+  enum class Type { Periodic, BounceBack, Velocity, Pressure };
+  Type type = Type::Periodic;
+  Vec2 velocity{0.0, 0.0};  // [m/s] wall velocity (bounce_back, eq. 16) or inflow (Zou–He velocity)
+  double pressure = 0.0;    // [Pa] gauge pressure p − p0 (Zou–He pressure), p0 = ρ0 c_s²
+};
+
+struct FluidScene {
+  double density = 1000.0;    // [kg/m^3] reference density ρ0
+  double viscosity = 1e-6;    // [m^2/s] kinematic viscosity ν
+  // Resolution: exactly one of dx [m] / cells_x (cells across the domain in x) ...
+  std::optional<double> dx;
+  std::optional<int> cells_x;
+  // ... and exactly one of tau / dt [s]; eq. (2) gives the other.
+  std::optional<double> tau;
+  std::optional<double> dt;
+  CollisionOperator collision = CollisionOperator::BGK;
+  double trt_magic = 3.0 / 16.0;  // Λ = (τ⁺ − ½)(τ⁻ − ½)
+  Precision precision = Precision::Double;
+  Vec2 body_acceleration{0.0, 0.0};  // [m/s^2] body force per unit mass (Guo forcing)
+  Vec2 pressure_gradient{0.0, 0.0};  // [Pa/m] dp/dx applied as an equivalent body force −∇p/ρ0
+  std::array<FluidBoundary, 4> boundaries{};  // x_min, x_max, y_min, y_max
+  Vec2 initial_velocity{0.0, 0.0};            // [m/s]
+  /// Expected maximum velocity [m/s] for the Mach check; 0 = estimate from forcing/boundaries.
+  double expected_max_velocity = 0.0;
+  double mach_limit = 0.1;
+};
+
+enum Side : int { kXMin = 0, kXMax = 1, kYMin = 2, kYMax = 3 };
+inline const char* side_name(int s) {
+  static const char* names[] = {"x_min", "x_max", "y_min", "y_max"};
+  return names[s];
+}
+
+// ---------------------------------------------------------------- solids (SPEC.md §1.2)
+struct Material {
+  std::string name;
+  double density = 2650.0;  // [kg/m^3] ρs; disc mass m = ρs π r² t
+  double kn = 0.0;          // [N/m] normal stiffness, eq. (9)
+  double ks = 0.0;          // [N/m] tangential stiffness, eq. (10)
+  double friction = 0.0;    // μ, eq. (11)
+  // Normal damping: either cn [N s/m] directly or a damping ratio ζ (Cn = 2ζ√(m* kn)).
+  std::optional<double> cn;
+  std::optional<double> damping_ratio;
+  // Tangential damping: cs [N s/m] directly or a ratio ζs (Cs = 2ζs√(m* ks)); default 0.
+  std::optional<double> cs;
+  std::optional<double> shear_damping_ratio;
+  double hydraulic_radius_ratio = 1.0;  // r_hydraulic / r_mechanical (paper §4.2: 0.85)
+};
+
+struct Particle {
+  std::string material;
+  Vec2 position{0.0, 0.0};  // [m]
+  double radius = 0.0;      // [m]
+  Vec2 velocity{0.0, 0.0};  // [m/s]
+  double angular_velocity = 0.0;  // [rad/s]
+  bool fixed = false;
+};
+
+/// Generators expand into particles at load time (the resolved scene lists the generator).
+struct Generator {
+  enum class Type { Single, Pair, Hexagonal };
+  Type type = Type::Single;
+  std::string material;
+  double radius = 0.0;
+  // single / pair
+  Vec2 position{0.0, 0.0};
+  Vec2 second_position{0.0, 0.0};
+  Vec2 velocity{0.0, 0.0};
+  // hexagonal: `columns` discs per row, `rows` rows, lowest-left disc centre at origin + r.
+  Vec2 origin{0.0, 0.0};
+  int columns = 0;
+  int rows = 0;
+  double spacing = 0.0;  // centre distance; 0 = 2r (touching)
+  // optional circular cavity: discs whose centre lies within cavity_radius + r... are removed
+  std::optional<Vec2> cavity_center;
+  double cavity_radius = 0.0;
+};
+
+struct WallMotion {
+  enum class Type { Fixed, Velocity, Servo };
+  Type type = Type::Fixed;
+  double velocity = 0.0;       // [m/s] along the wall's inward normal (Velocity)
+  double target_stress = 0.0;  // [Pa] compressive, force / (length × t) (Servo)
+  double gain = 0.5;           // α in G = α A / (Σkn δt), SPEC.md / issue 4
+  double max_velocity = 0.0;   // [m/s] servo velocity cap; 0 = none
+};
+
+struct Wall {
+  std::string name;
+  Vec2 point{0.0, 0.0};   // [m] a point on the plane
+  Vec2 normal{0.0, 1.0};  // unit normal pointing into the granular sample
+  std::string material;
+  WallMotion motion;
+  bool fluid_boundary = true;  // moving walls are bodies for the fluid too (SPEC.md §1.4)
+};
+
+struct SolidsScene {
+  std::map<std::string, Material> materials;
+  std::vector<Particle> particles;   // explicit list
+  std::vector<Generator> generators; // expanded into `particles` by the loader (after the list)
+  std::vector<Wall> walls;
+  Vec2 gravity{0.0, 0.0};  // [m/s^2]
+  // DEM step: exactly one of dt [s] or substeps per LBM step (coupled scenes); DEM-only
+  // scenes need dt.
+  std::optional<double> dt;
+  std::optional<int> substeps;
+  double neighbour_skin = 0.0;  // [m] Verlet skin; 0 = 0.1 × smallest radius
+  double max_overlap_ratio = 0.2;  // numerical failure when overlap > ratio × smaller radius
+  /// Short-range repulsion for DKT (Glowinski/Wan–Turek, SPEC.md §4), 0 = off.
+  double repulsion_range = 0.0;      // ρ [m]
+  double repulsion_stiffness = 0.0;  // 1/ε [N/m^2]
+};
+
+// ---------------------------------------------------------------- bonds (SPEC.md §1.3)
+struct BondScene {
+  double normal_strength = 0.0;  // Rn [N], eq. (14)
+  double shear_strength = 0.0;   // Rt [N], eq. (15)
+  double gap_tolerance = 0.0;    // [m] install where overlap ≥ −gap_tolerance
+  enum class Install { AtStart, AfterStage };
+  Install install = Install::AfterStage;
+  std::string after_stage;  // loading stage after which bonds are installed (AfterStage)
+};
+
+// ---------------------------------------------------------------- coupling (SPEC.md §1.4)
+enum class CouplingScheme { NonShellBounceBack, LaddShell, GalileanInvariant, PartiallySaturated };
+
+struct CouplingScene {
+  CouplingScheme scheme = CouplingScheme::NonShellBounceBack;
+  bool aidun_correction = true;  // eqs. (20)–(23)
+};
+
+// ---------------------------------------------------------------- loading programme
+/// One stage: walls get the given motions until an end condition holds.
+struct LoadingStage {
+  std::string name;
+  std::map<std::string, WallMotion> walls;  // by wall name; walls not named keep their motion
+  std::optional<double> duration;           // [s]
+  std::optional<double> axial_strain;       // end when |ε_yy| ≥ value
+  std::optional<double> stress_tolerance;   // end when every servo wall is within tol × target ...
+  double settle_time = 0.0;                 // ... for at least this long [s]
+  double max_duration = 0.0;                // [s] fail (exit 3) if not ended by then; 0 = none
+};
+
+// ---------------------------------------------------------------- monitors, outputs, stop
+struct OutputScene {
+  double monitor_interval = 0.0;  // [s] CSV row interval; 0 = every step
+  double vtk_interval = 0.0;      // [s] 0 = only the final state
+  bool write_fluid = true;        // VTI of ρ, u (if fluid)
+  bool write_particles = true;    // VTP of discs (if solids)
+  bool write_bonds = true;        // VTP of bonds (if bonds)
+  double progress_interval = 1.0; // [s of wall time] between progress lines on a terminal
+};
+
+struct StopScene {
+  std::optional<double> time;          // [s] simulated
+  std::optional<std::int64_t> steps;   // LBM steps (or DEM steps for DEM-only scenes)
+  std::optional<double> axial_strain;  // |ε_yy|
+  bool end_of_loading = false;         // stop when the last loading stage ends
+  std::optional<double> steady_velocity_tolerance;  // fluid: relative change of max |u| per step
+};
+
+struct Domain {
+  Vec2 size{0.0, 0.0};     // [m] the box [0, Lx] × [0, Ly]
+  double thickness = 1.0;  // [m] out-of-plane depth t (PFC2D convention; SPEC.md §2)
+};
+
+struct Scene {
+  int schema_version = kSchemaVersion;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  Domain domain;
+  std::optional<FluidScene> fluid;
+  std::optional<SolidsScene> solids;
+  std::optional<BondScene> bonds;
+  std::optional<CouplingScene> coupling;
+  std::vector<LoadingStage> loading;
+  OutputScene output;
+  StopScene stop;
+  /// The resolved scene (all defaults filled in), as written to the output folder.
+  nlohmann::json resolved;
+};
+
+/// Loads and validates a scene file; throws SceneError (exit 2) naming the JSON path and rule.
+/// `overrides` are "json/path=value" strings (--set), applied before validation.
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene_json(const nlohmann::json& j, const std::vector<std::string>& overrides = {});
+/// Parses JSON text; malformed JSON is a SceneError at "/" with the parser's position.
+nlohmann::json parse_scene_text(const std::string& text);
+
+}  // namespace lbdem

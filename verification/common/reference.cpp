@@ -1,0 +1,95 @@
+#include "reference.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace lbdem::verify {
+
+bool Tolerance::accepts(double measured, double reference) const {
+  if (!std::isfinite(measured)) return false;
+  if (kind == "absolute" || kind == "range") return std::abs(measured - reference) <= value;
+  if (kind == "relative") return std::abs(measured - reference) <= value * std::abs(reference);
+  if (kind == "max") return measured <= value;
+  if (kind == "min") return measured >= value;
+  throw std::runtime_error("unknown tolerance kind '" + kind + "'");
+}
+
+std::string Tolerance::describe() const {
+  std::ostringstream s;
+  s.precision(3);
+  if (kind == "absolute" || kind == "range") s << "± " << value;
+  else if (kind == "relative") s << "± " << value * 100 << " %";
+  else if (kind == "max") s << "≤ " << value;
+  else if (kind == "min") s << "≥ " << value;
+  return s.str();
+}
+
+std::string case_dir(const std::string& case_name) {
+  return std::string(LBDEM_SOURCE_DIR) + "/verification/" + case_name;
+}
+
+Reference::Reference(const std::string& case_name) : case_(case_name) {
+  std::ifstream in(dir() + "/meta.json");
+  if (!in) throw std::runtime_error("missing reference-data/" + case_name + "/meta.json");
+  meta_ = nlohmann::json::parse(in);
+  if (meta_.contains("tolerances")) {
+    for (const auto& [name, t] : meta_["tolerances"].items()) {
+      Tolerance tol;
+      tol.value = t.at("value").get<double>();
+      tol.kind = t.at("kind").get<std::string>();
+      tol.reason = t.at("reason").get<std::string>();
+      if (tol.reason.empty()) throw std::runtime_error("tolerance '" + name + "' has no reason");
+      tolerances_[name] = tol;
+    }
+  }
+}
+
+std::string Reference::dir() const { return std::string(LBDEM_REFERENCE_DIR) + "/" + case_; }
+
+bool Reference::has_value(const std::string& name) const {
+  return meta_.contains("values") && meta_["values"].contains(name);
+}
+
+double Reference::value(const std::string& name) const {
+  if (!has_value(name)) throw std::runtime_error(case_ + ": no reference value '" + name + "'");
+  return meta_["values"][name].at("value").get<double>();
+}
+
+const Tolerance& Reference::tolerance(const std::string& name) const {
+  auto it = tolerances_.find(name);
+  if (it == tolerances_.end()) throw std::runtime_error(case_ + ": no tolerance '" + name + "'");
+  return it->second;
+}
+
+std::vector<std::vector<double>> Reference::csv_columns(const std::string& file) const {
+  std::ifstream in(dir() + "/" + file);
+  if (!in) throw std::runtime_error("missing reference-data/" + case_ + "/" + file);
+  std::vector<std::vector<double>> cols;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    std::istringstream ls(line);
+    std::vector<double> row;
+    std::string tok;
+    bool numeric = true;
+    while (ls >> tok) {
+      try {
+        size_t used = 0;
+        row.push_back(std::stod(tok, &used));
+        if (used != tok.size()) numeric = false;
+      } catch (...) {
+        numeric = false;
+      }
+    }
+    if (!numeric || row.empty()) continue;  // header
+    if (cols.empty()) cols.resize(row.size());
+    for (size_t i = 0; i < row.size() && i < cols.size(); ++i) cols[i].push_back(row[i]);
+  }
+  return cols;
+}
+
+}  // namespace lbdem::verify
