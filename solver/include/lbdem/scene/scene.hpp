@@ -99,6 +99,7 @@ struct Generator {
   int columns = 0;
   int rows = 0;
   double spacing = 0.0;  // centre distance; 0 = 2r (touching)
+  bool equal_rows = false;  // odd rows hold `columns` discs too (else columns − 1)
   // optional circular cavity: discs whose centre lies within cavity_radius + r... are removed
   std::optional<Vec2> cavity_center;
   double cavity_radius = 0.0;

@@ -1,0 +1,82 @@
+// lbdem command-line interface: `lbdem check SCENE.json`, `lbdem run SCENE.json`.
+// Exit codes (SPEC.md §6): 0 success, 2 bad input, 3 numerical failure.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "lbdem/core/error.hpp"
+#include "lbdem/scene/derived.hpp"
+#include "lbdem/scene/scene.hpp"
+#include "lbdem/sim/run.hpp"
+
+namespace {
+
+int check_command(const std::string& scene_path, const std::vector<std::string>& overrides, bool quiet) {
+  lbdem::Scene scene = lbdem::load_scene_file(scene_path, overrides);
+  lbdem::DerivedParameters d = lbdem::derive(scene);
+  if (!quiet) std::cout << lbdem::format_derived(scene, d);
+  lbdem::check_stability(scene, d);
+  if (!quiet) std::cout << "scene is valid and within the stability limits\n";
+  return lbdem::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lbdem " LBDEM_VERSION
+               " - reference LBM-DEM solver (D2Q9 lattice Boltzmann, 2D discrete elements with contact bonds)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(LBDEM_VERSION));
+
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  auto* check = app.add_subcommand(
+      "check", "Load and validate a scene, convert SI to lattice units, print the derived parameters "
+               "(dx, dt, tau, lattice size, Mach, DEM critical step, ...) and apply the stability rules. "
+               "Exit 2 with the JSON path and the rule when the scene is invalid or would be unstable.");
+  check->add_option("scene", scene_path, "Scene file (JSON, SI units, schema_version 1)")->required();
+  check->add_option("--set", overrides, "Override a scene value before validation: path=value, path as "
+                                        "fluid.tau or /fluid/tau, value as JSON (repeatable)");
+  check->add_flag("-q,--quiet", quiet, "Print nothing on success (errors still go to stderr)");
+
+  lbdem::RunOptions run_options;
+  auto* run = app.add_subcommand(
+      "run", "Run a scene. Writes into the output folder: scene.resolved.json (defaults filled in), "
+             "monitors.csv (time series), summary.json, and VTK files (VTI fields, VTP particles and "
+             "bonds, a PVD index per kind) at the scene's intervals. Progress on stderr when it is a terminal.");
+  run->add_option("scene", scene_path, "Scene file (JSON, SI units, schema_version 1)")->required();
+  run->add_option("-o,--out", run_options.output_dir, "Output folder (created; default: out/<scene name>)");
+  run->add_option("-t,--threads", run_options.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--set", overrides, "Override a scene value before validation: path=value, path as "
+                                      "fluid.tau or /fluid/tau, value as JSON (repeatable)");
+  run->add_flag("--no-progress", run_options.no_progress, "Never print the progress line");
+  run->add_flag("--no-vtk", run_options.no_vtk, "Write no VTK files (monitors and summary only)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? lbdem::kExitOk : lbdem::kExitBadInput;
+  }
+
+  try {
+    if (*check) return check_command(scene_path, overrides, quiet);
+    if (*run) {
+      lbdem::Scene scene = lbdem::load_scene_file(scene_path, overrides);
+      return lbdem::run_scene(scene, run_options);
+    }
+  } catch (const lbdem::SceneError& e) {
+    std::cerr << "lbdem: invalid scene: " << e.what() << "\n";
+    return lbdem::kExitBadInput;
+  } catch (const lbdem::NumericalError& e) {
+    std::cerr << "lbdem: " << e.what() << "\n";
+    return lbdem::kExitNumerical;
+  } catch (const std::exception& e) {
+    std::cerr << "lbdem: error: " << e.what() << "\n";
+    return lbdem::kExitFailure;
+  }
+  return lbdem::kExitOk;
+}

@@ -1,0 +1,68 @@
+#pragma once
+// Output files: every file is written to a temporary name and renamed into place, so a killed
+// run leaves each finished file whole (SPEC.md §6). VTK XML in ASCII (portable, no base64),
+// readable by ParaView: VTI for lattice fields, VTP for discs and bonds, PVD as the time index.
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace lbdem::io {
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+void write_file_atomically(const std::string& path, const std::string& text);
+void write_json_atomically(const std::string& path, const nlohmann::json& j);
+
+/// A CSV time series that grows row by row; each row is flushed, and the header states units.
+class CsvSeries {
+ public:
+  CsvSeries() = default;
+  CsvSeries(const std::string& path, std::vector<std::string> columns);
+  void row(const std::vector<double>& values);
+  bool open() const { return out_.is_open(); }
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  std::ofstream out_;
+  std::vector<std::string> columns_;
+};
+
+/// A named field on the lattice (scalar: 1 component, vector: 2 components, stored as 3 for VTK).
+struct LatticeField {
+  std::string name;
+  int components = 1;
+  std::vector<float> values;  // x fastest, then y; components interleaved
+};
+
+/// ImageData (.vti) with cell spacing dx and origin at the first node centre.
+void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields);
+
+struct PointField {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+};
+
+/// PolyData (.vtp) of points (discs: use a "radius" field and ParaView's Glyph filter).
+void write_vtp_points(const std::string& path, const std::vector<double>& xy, const std::vector<PointField>& fields);
+/// PolyData (.vtp) of line segments (bonds) between point pairs.
+void write_vtp_lines(const std::string& path, const std::vector<double>& xy,
+                     const std::vector<std::pair<int, int>>& lines, const std::vector<PointField>& cell_fields);
+
+/// A ParaView collection (.pvd) listing (time, file) pairs; rewritten atomically on each add.
+class PvdIndex {
+ public:
+  PvdIndex() = default;
+  explicit PvdIndex(std::string path) : path_(std::move(path)) {}
+  void add(double time, const std::string& file);
+  bool empty() const { return entries_.empty(); }
+
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace lbdem::io

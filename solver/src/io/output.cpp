@@ -1,0 +1,141 @@
+#include "lbdem/io/output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace lbdem::io {
+namespace fs = std::filesystem;
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  fs::path tmp = target;
+  tmp += ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed for " + tmp.string());
+  }
+  fs::rename(tmp, target);
+}
+
+void write_json_atomically(const std::string& path, const nlohmann::json& j) {
+  write_file_atomically(path, j.dump(2) + "\n");
+}
+
+CsvSeries::CsvSeries(const std::string& path, std::vector<std::string> columns)
+    : out_(path), columns_(std::move(columns)) {
+  if (!out_) throw std::runtime_error("cannot write " + path);
+  for (size_t i = 0; i < columns_.size(); ++i) out_ << (i ? "," : "") << columns_[i];
+  out_ << "\n";
+  out_.flush();
+}
+
+void CsvSeries::row(const std::vector<double>& values) {
+  char buf[40];
+  for (size_t i = 0; i < values.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.10g", values[i]);
+    out_ << (i ? "," : "") << buf;
+  }
+  out_ << "\n";
+  out_.flush();  // a killed run keeps every complete row
+}
+
+namespace {
+void append_values(std::ostringstream& o, const float* v, size_t n) {
+  char buf[32];
+  for (size_t i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, "%.7g", double(v[i]));
+    o << buf << ((i + 1) % 9 == 0 ? '\n' : ' ');
+  }
+  o << "\n";
+}
+void append_values(std::ostringstream& o, const double* v, size_t n) {
+  char buf[32];
+  for (size_t i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, "%.10g", v[i]);
+    o << buf << ((i + 1) % 6 == 0 ? '\n' : ' ');
+  }
+  o << "\n";
+}
+template <class T>
+void append_field(std::ostringstream& o, const std::string& name, int components, const std::vector<T>& values) {
+  const int out_comp = components == 2 ? 3 : components;  // VTK vectors have 3 components
+  o << "<DataArray type=\"" << (sizeof(T) == 4 ? "Float32" : "Float64") << "\" Name=\"" << name
+    << "\" NumberOfComponents=\"" << out_comp << "\" format=\"ascii\">\n";
+  if (components == 2) {
+    std::vector<T> v3;
+    v3.reserve(values.size() / 2 * 3);
+    for (size_t i = 0; i + 1 < values.size(); i += 2) {
+      v3.push_back(values[i]);
+      v3.push_back(values[i + 1]);
+      v3.push_back(T(0));
+    }
+    append_values(o, v3.data(), v3.size());
+  } else {
+    append_values(o, values.data(), values.size());
+  }
+  o << "</DataArray>\n";
+}
+}  // namespace
+
+void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields) {
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    << "<ImageData WholeExtent=\"0 " << nx - 1 << " 0 " << ny - 1 << " 0 0\" Origin=\"" << 0.5 * dx << " "
+    << 0.5 * dx << " 0\" Spacing=\"" << dx << " " << dx << " " << dx << "\">\n"
+    << "<Piece Extent=\"0 " << nx - 1 << " 0 " << ny - 1 << " 0 0\">\n<PointData>\n";
+  for (const auto& f : fields) append_field(o, f.name, f.components, f.values);
+  o << "</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
+  write_file_atomically(path, o.str());
+}
+
+void write_vtp_points(const std::string& path, const std::vector<double>& xy, const std::vector<PointField>& fields) {
+  const size_t n = xy.size() / 2;
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<Points>\n";
+  append_field(o, "points", 2, xy);
+  o << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) o << i << ((i + 1) % 16 ? ' ' : '\n');
+  o << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) o << i + 1 << ((i + 1) % 16 ? ' ' : '\n');
+  o << "\n</DataArray>\n</Verts>\n<PointData>\n";
+  for (const auto& f : fields) append_field(o, f.name, f.components, f.values);
+  o << "</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_file_atomically(path, o.str());
+}
+
+void write_vtp_lines(const std::string& path, const std::vector<double>& xy,
+                     const std::vector<std::pair<int, int>>& lines, const std::vector<PointField>& cell_fields) {
+  const size_t n = xy.size() / 2;
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfLines=\"" << lines.size() << "\">\n<Points>\n";
+  append_field(o, "points", 2, xy);
+  o << "</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (const auto& [a, b] : lines) o << a << ' ' << b << '\n';
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (size_t i = 0; i < lines.size(); ++i) o << 2 * (i + 1) << ((i + 1) % 16 ? ' ' : '\n');
+  o << "\n</DataArray>\n</Lines>\n<CellData>\n";
+  for (const auto& f : cell_fields) append_field(o, f.name, f.components, f.values);
+  o << "</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  write_file_atomically(path, o.str());
+}
+
+void PvdIndex::add(double time, const std::string& file) {
+  entries_.emplace_back(time, file);
+  std::ostringstream o;
+  o.precision(10);
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n<Collection>\n";
+  for (const auto& [t, f] : entries_) o << "<DataSet timestep=\"" << t << "\" file=\"" << f << "\"/>\n";
+  o << "</Collection>\n</VTKFile>\n";
+  write_file_atomically(path_, o.str());
+}
+
+}  // namespace lbdem::io

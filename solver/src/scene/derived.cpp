@@ -1,0 +1,250 @@
+// Derived parameters and stability rules (SPEC.md §2 "Units and the paper's numbers", §6).
+#include "lbdem/scene/derived.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "lbdem/core/error.hpp"
+
+namespace lbdem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+/// τ − ½ must be at least this: below it the lattice viscosity is too small to be stable at
+/// any Mach number the measured map covers (its lowest τ is 0.501).
+constexpr double kTauMargin = 1e-3;
+
+double disc_mass(const Material& m, double r, double thickness) { return m.density * kPi * r * r * thickness; }
+
+/// Largest speed the fluid is expected to reach [m/s] (for the Mach check).
+double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
+  const auto& f = *sc.fluid;
+  if (f.expected_max_velocity > 0) {
+    notes.push_back("expected maximum velocity given by the scene");
+    return f.expected_max_velocity;
+  }
+  double u = std::hypot(f.initial_velocity[0], f.initial_velocity[1]);
+  for (const auto& b : f.boundaries) u = std::max(u, std::hypot(b.velocity[0], b.velocity[1]));
+  // Plane Poiseuille estimate u_max = g H² / (8ν) across the walled direction, with the body
+  // acceleration g = a − ∇p/ρ0 (a conservative bound for porous media: the open channel).
+  double g[2] = {f.body_acceleration[0] - f.pressure_gradient[0] / f.density,
+                 f.body_acceleration[1] - f.pressure_gradient[1] / f.density};
+  // Pressure boundaries drive a gradient Δp/L as well.
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto& lo = f.boundaries[2 * axis];
+    const auto& hi = f.boundaries[2 * axis + 1];
+    if (lo.type == FluidBoundary::Type::Pressure && hi.type == FluidBoundary::Type::Pressure)
+      g[axis] += (lo.pressure - hi.pressure) / (f.density * sc.domain.size[axis]);
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    if (g[axis] == 0) continue;
+    const int other = 1 - axis;
+    const bool walled = f.boundaries[2 * other].type == FluidBoundary::Type::BounceBack;
+    const double h = sc.domain.size[other];
+    if (walled) {
+      u = std::max(u, std::abs(g[axis]) * h * h / (8.0 * f.viscosity));
+      notes.push_back(std::string("u_max estimated as plane Poiseuille g H^2/(8 nu) along ") + (axis ? "y" : "x"));
+    } else {
+      notes.push_back("forcing without walls across it: give fluid.expected_max_velocity for the Mach check");
+    }
+  }
+  return u;
+}
+
+}  // namespace
+
+DerivedParameters derive(const Scene& sc) {
+  DerivedParameters d;
+  if (sc.fluid) {
+    const auto& f = *sc.fluid;
+    // Exactly two of (dx | cells_x), tau, dt are given (loader); eq. (2) gives the third.
+    double dx = 0, dt = 0, tau = 0;
+    if (f.dx || f.cells_x) {
+      dx = f.dx ? *f.dx : sc.domain.size[0] / double(*f.cells_x);
+      if (f.tau) {
+        tau = *f.tau;
+        dt = Units::dt_from_tau(tau, dx, f.viscosity);
+      } else {
+        dt = *f.dt;
+        tau = Units::tau_from(f.viscosity, dx, dt);
+      }
+    } else {
+      tau = *f.tau;
+      dt = *f.dt;
+      dx = Units::dx_from_tau(tau, dt, f.viscosity);
+    }
+    d.units.emplace(dx, dt, f.density, sc.domain.thickness);
+    d.tau = tau;
+    d.nu_lattice = (tau - 0.5) / 3.0;
+    d.nx = int(std::lround(sc.domain.size[0] / dx));
+    d.ny = int(std::lround(sc.domain.size[1] / dx));
+    d.expected_max_velocity = estimate_max_velocity(sc, d.notes);
+    d.mach = d.units->velocity_to_lattice(d.expected_max_velocity) * std::sqrt(3.0);
+    double g[2] = {f.body_acceleration[0] - f.pressure_gradient[0] / f.density,
+                   f.body_acceleration[1] - f.pressure_gradient[1] / f.density};
+    for (int a = 0; a < 2; ++a) d.body_acceleration_lattice[a] = d.units->acceleration_to_lattice(g[a]);
+    const int bytes = f.precision == Precision::Double ? 8 : 4;
+    d.memory_bytes += double(d.nx) * d.ny * (2.0 * 9 * bytes + 1);
+  }
+  if (sc.solids) {
+    const auto& s = *sc.solids;
+    d.particle_count = s.particles.size();
+    double min_crit = INFINITY, min_tc = INFINITY, dmax = 0;
+    for (const auto& p : s.particles) {
+      const auto& m = s.materials.at(p.material);
+      const double mass = disc_mass(m, p.radius, sc.domain.thickness);
+      min_crit = std::min(min_crit, std::sqrt(mass / m.kn));          // paper §4.2: √(m/Kn)
+      min_tc = std::min(min_tc, kPi * std::sqrt(0.5 * mass / m.kn));  // π√(m*/kn), m* = m/2
+      dmax = std::max(dmax, 2.0 * p.radius);
+    }
+    if (!s.particles.empty()) {
+      d.dem_critical_dt = min_crit;
+      d.contact_duration = min_tc;
+    }
+    if (d.units) d.grain_diameter_cells = dmax / d.units->dx();
+    if (s.dt) {
+      d.dem_dt = *s.dt;
+      d.dem_substeps = d.units ? std::max(1, int(std::lround(d.units->dt() / *s.dt))) : 1;
+    } else if (s.substeps && d.units) {
+      d.dem_substeps = *s.substeps;
+      d.dem_dt = d.units->dt() / *s.substeps;
+    } else if (d.units) {
+      // Resolve the contact with at least 50 steps (SPEC.md §2).
+      double target = d.contact_duration > 0 ? d.contact_duration / 50.0 : d.units->dt();
+      d.dem_substeps = std::max(1, int(std::ceil(d.units->dt() / target)));
+      d.dem_dt = d.units->dt() / d.dem_substeps;
+      d.notes.push_back("DEM sub-steps chosen to resolve the contact duration with >= 50 steps");
+    }
+    if (d.dem_dt > 0 && d.contact_duration > 0) d.steps_per_contact = d.contact_duration / d.dem_dt;
+    d.memory_bytes += double(s.particles.size()) * (16 * 8 + 6 * 48);
+    // Inertial number I = γ̇ d / √(p/ρs) of the fastest strain-controlled stage (SPEC.md §2).
+    double height = sc.domain.size[1];
+    double pressure = 0, rate = 0;
+    for (const auto& w : s.walls)
+      if (w.motion.type == WallMotion::Type::Servo) pressure = std::max(pressure, w.motion.target_stress);
+    auto visit = [&](const WallMotion& m) {
+      if (m.type == WallMotion::Type::Velocity) rate = std::max(rate, 2.0 * std::abs(m.velocity) / height);
+      if (m.type == WallMotion::Type::Servo) pressure = std::max(pressure, m.target_stress);
+    };
+    for (const auto& w : s.walls) visit(w.motion);
+    for (const auto& st : sc.loading)
+      for (const auto& [name, m] : st.walls) visit(m);
+    if (rate > 0 && pressure > 0 && !s.particles.empty()) {
+      const auto& m = s.materials.at(s.particles.front().material);
+      d.inertial_number = rate * dmax / std::sqrt(pressure / m.density);
+    }
+  }
+  return d;
+}
+
+void check_stability(const Scene& sc, const DerivedParameters& d) {
+  if (sc.fluid) {
+    const std::string tau_path = sc.fluid->tau ? "/fluid/tau" : "/fluid/dt";
+    if (d.tau - 0.5 < kTauMargin) {
+      std::ostringstream m;
+      m << "tau = " << d.tau << " is too close to 0.5 (tau - 0.5 must be >= " << kTauMargin
+        << ": the lattice viscosity vanishes and BGK/TRT become unstable)";
+      throw SceneError(tau_path, m.str());
+    }
+    if (d.nx < 3 || d.ny < 3) throw SceneError("/fluid/dx", "the lattice has fewer than 3 cells across");
+    if (d.mach > sc.fluid->mach_limit) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "expected Mach number " << d.mach << " exceeds the limit " << sc.fluid->mach_limit
+        << " (u_max = " << d.expected_max_velocity << " m/s, c_s = " << d.units->sound_speed_si()
+        << " m/s): refine dt or lower the forcing";
+      throw SceneError("/fluid/expected_max_velocity", m.str());
+    }
+  }
+  if (sc.solids) {
+    const auto& s = *sc.solids;
+    if (d.dem_dt > 0 && d.dem_critical_dt > 0 && d.dem_dt > d.dem_critical_dt) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "DEM time step " << d.dem_dt << " s is above the critical step sqrt(m/kn) = " << d.dem_critical_dt
+        << " s";
+      throw SceneError(s.dt ? "/solids/dt" : "/solids/substeps", m.str());
+    }
+    // Overlaps beyond the allowed fraction of the smaller radius (sweep along x).
+    std::vector<size_t> order(s.particles.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return s.particles[a].position[0] < s.particles[b].position[0]; });
+    double rmax = 0;
+    for (const auto& p : s.particles) rmax = std::max(rmax, p.radius);
+    for (size_t a = 0; a < order.size(); ++a) {
+      const auto& p = s.particles[order[a]];
+      for (size_t b = a + 1; b < order.size(); ++b) {
+        const auto& q = s.particles[order[b]];
+        if (q.position[0] - p.position[0] > p.radius + rmax) break;
+        double dist = std::hypot(q.position[0] - p.position[0], q.position[1] - p.position[1]);
+        double overlap = p.radius + q.radius - dist;
+        if (overlap > s.max_overlap_ratio * std::min(p.radius, q.radius)) {
+          std::ostringstream m;
+          m.precision(4);
+          m << "particles " << order[a] << " and " << order[b] << " overlap by " << overlap
+            << " m, more than max_overlap_ratio = " << s.max_overlap_ratio << " of the smaller radius";
+          throw SceneError("/solids/particles", m.str());
+        }
+      }
+    }
+    for (const auto& [name, mat] : s.materials)
+      if (mat.friction > 0 && mat.ks <= 0)
+        throw SceneError("/solids/materials/" + name + "/ks", "friction needs a tangential stiffness ks > 0");
+  }
+}
+
+std::string format_derived(const Scene& sc, const DerivedParameters& d) {
+  std::ostringstream o;
+  o.precision(4);
+  auto row = [&](const std::string& name, const std::string& value, const std::string& unit = "") {
+    o << "  " << name;
+    for (size_t i = name.size(); i < 34; ++i) o << ' ';
+    o << value << (unit.empty() ? "" : " " + unit) << "\n";
+  };
+  auto num = [](double v) {
+    std::ostringstream s;
+    s.precision(4);
+    s << v;
+    return s.str();
+  };
+  o << "scene \"" << sc.name << "\"" << (sc.description.empty() ? "" : ": " + sc.description) << "\n";
+  row("domain", num(sc.domain.size[0]) + " x " + num(sc.domain.size[1]), "m");
+  row("out-of-plane thickness t", num(sc.domain.thickness), "m");
+  if (d.units) {
+    o << "fluid (LBM D2Q9)\n";
+    row("lattice spacing dx", num(d.units->dx()), "m");
+    row("time step dt", num(d.units->dt()), "s");
+    row("relaxation time tau", num(d.tau));
+    row("lattice viscosity (tau-1/2)/3", num(d.nu_lattice));
+    row("lattice size", std::to_string(d.nx) + " x " + std::to_string(d.ny),
+        "(" + num(double(d.nx) * d.ny / 1e6) + " M nodes)");
+    row("expected max velocity", num(d.expected_max_velocity), "m/s");
+    row("expected Mach number", num(d.mach), "(limit " + num(sc.fluid->mach_limit) + ")");
+    row("body force (lattice)", num(d.body_acceleration_lattice[0]) + ", " + num(d.body_acceleration_lattice[1]));
+    if (d.grain_diameter_cells > 0) row("grain diameter", num(d.grain_diameter_cells), "lattice units");
+  }
+  if (sc.solids) {
+    o << "solids (DEM discs)\n";
+    row("particles", std::to_string(d.particle_count));
+    row("walls", std::to_string(sc.solids->walls.size()));
+    if (d.dem_critical_dt > 0) row("DEM critical step sqrt(m/kn)", num(d.dem_critical_dt), "s");
+    if (d.contact_duration > 0) row("contact duration pi sqrt(m*/kn)", num(d.contact_duration), "s");
+    if (d.dem_dt > 0) row("DEM time step", num(d.dem_dt), "s");
+    if (d.steps_per_contact > 0) row("DEM steps per contact", num(d.steps_per_contact));
+    if (d.units) row("DEM sub-steps per LBM step", std::to_string(d.dem_substeps));
+    if (d.inertial_number > 0) row("inertial number of loading", num(d.inertial_number), "(quasi-static < 1e-3)");
+  }
+  if (sc.bonds) {
+    o << "bonds (contact bond)\n";
+    row("normal strength Rn", num(sc.bonds->normal_strength), "N");
+    row("shear strength Rt", num(sc.bonds->shear_strength), "N");
+  }
+  row("memory estimate", num(d.memory_bytes / (1024.0 * 1024.0)), "MiB");
+  for (const auto& n : d.notes) o << "  note: " << n << "\n";
+  return o.str();
+}
+
+}  // namespace lbdem
