@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Render report/REPORT.md from the verification results.
+
+Each case wrote <results>/<case>.json (rows: quantity, measured, reference, tolerance, pass)
+and CSV series under <results>/<case>/. For each case this script runs
+verification/<case-folder>/plot.py <results> <out>/img/<case> when it exists, then writes one
+table per case and embeds the PNGs.
+"""
+import argparse
+import datetime
+import glob
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def fmt(v):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        if v == 0:
+            return "0"
+        if math.isfinite(v) and (abs(v) >= 1e4 or abs(v) < 1e-3):
+            return f"{v:.3e}"
+        return f"{v:.4g}"
+    return str(v)
+
+
+def case_folder(case):
+    """verification/<case> or verification/<case with - for _>, else the folder whose CMakeLists names it."""
+    for name in (case, case.replace("_", "-")):
+        d = os.path.join(ROOT, "verification", name)
+        if os.path.isdir(d):
+            return d
+    for cm in glob.glob(os.path.join(ROOT, "verification", "*", "CMakeLists.txt")):
+        with open(cm) as f:
+            if f"NAME {case} " in f.read():
+                return os.path.dirname(cm)
+    return None
+
+
+def git_sha():
+    try:
+        return subprocess.check_output(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], text=True).strip()
+    except Exception:
+        return "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--labels", default="fast")
+    ap.add_argument("--ctest-log", default="")
+    args = ap.parse_args()
+    os.makedirs(os.path.join(args.out, "img"), exist_ok=True)
+
+    files = sorted(glob.glob(os.path.join(args.results, "*.json")))
+    lines = ["# lbdem verification report", ""]
+    lines.append(f"- generated {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}, "
+                 f"git {git_sha()}, labels `{args.labels}`, {platform.machine()} with {os.cpu_count()} cores")
+    total = passed = 0
+    sections = []
+    plot_failures = []
+    for path in files:
+        with open(path) as f:
+            data = json.load(f)
+        case = data.get("case", os.path.splitext(os.path.basename(path))[0])
+        rows = data.get("rows", [])
+        sec = [f"## {case}", ""]
+        folder = case_folder(case)
+        if folder and os.path.exists(os.path.join(folder, "README.md")):
+            with open(os.path.join(folder, "README.md")) as f:
+                first = f.read().strip().splitlines()
+            sec += [l for l in first[1:4] if l.strip()] + [""]
+        sec += ["| quantity | measured | reference | tolerance | pass | note |", "|---|---|---|---|---|---|"]
+        for r in rows:
+            unit = f" {r['unit']}" if r.get("unit") else ""
+            if r.get("informative"):
+                verdict = "info"
+            else:
+                total += 1
+                passed += 1 if r.get("pass") else 0
+                verdict = "yes" if r.get("pass") else "**NO**"
+            note = (r.get("note") or "").replace("|", "/")
+            sec.append(f"| {r['quantity']} | {fmt(r.get('measured'))}{unit} | {fmt(r.get('reference'))} | "
+                       f"{r.get('tolerance') or '–'} | {verdict} | {note} |")
+        sec.append("")
+        if folder and os.path.exists(os.path.join(folder, "plot.py")):
+            img_dir = os.path.join(args.out, "img", case)
+            os.makedirs(img_dir, exist_ok=True)
+            proc = subprocess.run([sys.executable, os.path.join(folder, "plot.py"), args.results, img_dir],
+                                  capture_output=True, text=True)
+            if proc.returncode != 0:
+                plot_failures.append(case)
+                sec.append(f"_plot.py failed:_\n\n```\n{proc.stderr.strip()[-1500:]}\n```\n")
+            for png in sorted(glob.glob(os.path.join(img_dir, "*.png"))):
+                rel = os.path.relpath(png, args.out)
+                sec.append(f"![{os.path.basename(png)}]({rel})")
+            sec.append("")
+        sections += sec
+    lines.append(f"- {passed} of {total} checked figures pass in {len(files)} cases")
+    if plot_failures:
+        lines.append(f"- plots failed for: {', '.join(plot_failures)}")
+    if args.ctest_log and os.path.exists(args.ctest_log):
+        with open(args.ctest_log) as f:
+            tail = [l for l in f.read().splitlines() if "tests passed" in l or "Total Test time" in l]
+        lines += [f"- ctest: {l.strip()}" for l in tail]
+    lines.append("")
+    lines += sections
+    with open(os.path.join(args.out, "REPORT.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    if total == 0:
+        print("report: no results found", file=sys.stderr)
+        return 1
+    return 0 if passed == total and not plot_failures else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
