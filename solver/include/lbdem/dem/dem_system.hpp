@@ -1,0 +1,251 @@
+#pragma once
+// 2D discrete element method: discs with the linear spring–dashpot law and a Coulomb slider
+// (paper eqs. 9–13, SPEC §1.2), rigid planar walls (fixed, prescribed velocity, servo), a
+// Verlet neighbour list built from linked cells, velocity Verlet with the dashpot on a
+// predicted full-step velocity, monitors and a health check.
+//
+// One DEM step (DemSystem::step) reads top to bottom:
+//   1. half kick + drift:   v½ = v + ½δt·a,  x += δt·v½,  v_pred = v½ + ½δt·a  (= v + δt·a)
+//   2. walls move           (prescribed velocity or servo, from the stress of the last step)
+//   3. neighbour list       rebuilt when a particle or wall moved more than half the skin
+//   4. forces               pair contacts → per-particle gather → wall contacts → gravity and
+//                           external (hydrodynamic) forces
+//   5. final kick:          v = v½ + ½δt·a_new
+//   6. health check         overlap / radius and finiteness → lbdem::NumericalError (exit 3)
+//
+// Determinism: pair forces are written per pair (each pair is owned by its lower index), then
+// every particle sums its pairs in a fixed order, walls are a serial pass: results are bitwise
+// identical for any number of OpenMP threads.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lbdem/dem/contact_law.hpp"
+#include "lbdem/scene/scene.hpp"
+
+namespace lbdem::dem {
+
+/// Discs in structure-of-arrays form (SI). Index i is the particle's id for the whole run.
+struct ParticleArrays {
+  std::vector<double> x, y;          // [m] centre
+  std::vector<double> vx, vy;        // [m/s] velocity (after a step: at t; during: at t + δt/2)
+  std::vector<double> omega;         // [rad/s] angular velocity (counter-clockwise positive)
+  std::vector<double> theta;         // [rad] rotation angle
+  std::vector<double> fx, fy;        // [N] total force of the last evaluation
+  std::vector<double> torque;        // [N m] total torque of the last evaluation
+  std::vector<double> radius;        // [m]
+  std::vector<double> mass;          // [kg] m = ρs π r² t (SPEC §2)
+  std::vector<double> inertia;       // [kg m²] I = ½ m r² (disc)
+  std::vector<double> inv_mass;      // 0 for fixed particles
+  std::vector<double> inv_inertia;   // 0 for fixed particles
+  std::vector<int> species;          // index into DemSystem::species_names()
+  std::vector<std::uint8_t> fixed;   // moves with its initial velocity, no force response
+  // External force and torque per particle [N], [N m] — the fluid coupling writes the
+  // hydrodynamic force here; it is held fixed over DEM sub-steps until overwritten.
+  std::vector<double> external_fx, external_fy, external_torque;
+  std::size_t size() const { return x.size(); }
+};
+
+/// A rigid planar wall (an infinite line in 2D) and its contact bookkeeping.
+struct WallState {
+  std::string name;
+  Vec2 point{0.0, 0.0};   // [m] a point on the plane (moves with the wall)
+  Vec2 normal{0.0, 1.0};  // unit normal pointing into the sample
+  WallMotion motion;
+  int species = -1;             // -1: frictionless, stiffness of the touching particle
+  double velocity = 0.0;        // [m/s] current velocity along `normal` (inward positive)
+  double displacement = 0.0;    // [m] total displacement along `normal` since the start
+  // Measured in the last force evaluation:
+  double normal_force = 0.0;      // [N] compressive force the particles exert on the wall
+  double tangential_force = 0.0;  // [N] along ẑ × normal
+  double stiffness = 0.0;         // Σ kn of the touching contacts [N/m] (servo gain)
+  double length = 0.0;            // [m] loaded length (span between the perpendicular walls)
+  double stress = 0.0;            // [Pa] normal_force / (length × thickness), compressive positive
+  int contacts = 0;
+};
+
+struct DemConfig {
+  double dt = 0.0;                 // [s]; 0 until set (coupled scenes derive it from substeps)
+  Vec2 gravity{0.0, 0.0};          // [m/s²]
+  double thickness = 1.0;          // [m] out-of-plane depth t (SPEC §2)
+  Vec2 domain_size{0.0, 0.0};      // [m] used for wall lengths when no perpendicular walls bound them
+  double skin = 0.0;               // [m] Verlet skin; 0 → 0.1 × smallest radius
+  double max_overlap_ratio = 0.2;  // health check: overlap > ratio × smaller radius → exit 3
+  bool clip_normal_tension = false;  // Fn ≥ 0 for unbonded contacts (see contact_law.hpp)
+  bool brute_force_neighbours = false;  // all-pairs search: the plain reference path for tests
+  // Below this many particles the loops run serially: a parallel region then costs more than
+  // the loop (on a loaded machine the barrier dominates). Results do not depend on it.
+  std::int64_t parallel_min_particles = 512;
+};
+
+struct DemMonitors {
+  double time = 0.0;
+  std::int64_t step = 0;
+  double translational_kinetic = 0.0;  // [J] Σ ½ m v²
+  double rotational_kinetic = 0.0;     // [J] Σ ½ I ω²
+  double elastic = 0.0;                // [J] Σ ½ kn α² + ½ ks η² over contacts and wall contacts
+  double gravitational = 0.0;          // [J] −Σ m g·x (zero at the origin)
+  double dissipated = 0.0;             // [J] cumulative, dashpots and slip
+  double external_work = 0.0;          // [J] cumulative work of external forces and moving walls
+  int contacts = 0;                    // particle–particle contacts (α > 0 or bonded)
+  int wall_contacts = 0;
+  int bonds = 0;
+  double total() const { return translational_kinetic + rotational_kinetic + elastic + gravitational; }
+};
+
+struct BreakCounters {
+  std::int64_t total = 0, tension = 0, shear = 0;
+};
+
+/// A contact as seen from outside (VTP output, bond installation, tests).
+struct ContactView {
+  int i, j;            // particles (i < j)
+  double overlap;      // α [m]
+  double normal_force; // [N] kn α (+ dashpot not included: elastic part)
+  const ContactState* state;
+};
+
+class DemSystem {
+ public:
+  DemSystem(DemConfig config, std::vector<std::string> species_names,
+            std::vector<ContactLawParams> species_params, ParticleArrays particles,
+            std::vector<WallState> walls);
+
+  // ---- time stepping
+  void step();
+  void run(std::int64_t steps) {
+    for (std::int64_t s = 0; s < steps; ++s) step();
+  }
+  double dt() const { return config_.dt; }
+  /// Change δt (coupled scenes: LBM δt / substeps). Forces stay valid; positions unchanged.
+  void set_dt(double dt);
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+
+  // ---- particles
+  std::size_t size() const { return p_.size(); }
+  const ParticleArrays& particles() const { return p_; }
+  /// Velocities, ω and external forces may be changed freely between steps. After changing
+  /// positions or radii call refresh(), which rebuilds the neighbour list and the forces.
+  ParticleArrays& particles_mutable() { return p_; }
+  void refresh();
+  /// Resets the external force and torque of every particle to zero.
+  void clear_external_forces();
+
+  // ---- walls
+  std::size_t wall_count() const { return walls_.size(); }
+  const WallState& wall(std::size_t w) const { return walls_[w]; }
+  int wall_index(const std::string& name) const;  // -1 when absent
+  void set_wall_motion(std::size_t w, const WallMotion& motion);
+
+  // ---- monitors
+  DemMonitors monitors() const;
+  BreakCounters breaks() const { return breaks_; }
+  const std::vector<std::int32_t>& breaks_per_particle() const { return breaks_per_particle_; }
+  /// Calls fn(ContactView) for every particle pair in the neighbour list that touches or is bonded.
+  template <class Fn>
+  void for_each_contact(Fn&& fn) const;
+
+  // ---- bonds (SPEC §1.3); the bond model itself is in contact_law.hpp
+  void set_bond_strength(BondStrength strength) { bond_strength_ = strength; }
+  /// Bonds every particle pair with overlap ≥ −gap_tolerance (gap_tolerance < skin). Returns
+  /// the number of bonds installed.
+  std::size_t install_bonds(double gap_tolerance);
+  std::size_t bond_count() const;
+
+  // ---- introspection for tests and output
+  const DemConfig& config() const { return config_; }
+  const std::vector<std::string>& species_names() const { return species_names_; }
+  const ContactLawParams& pair_params(int a, int b) const { return pair_params_[a * n_species_ + b]; }
+  std::int64_t neighbour_rebuilds() const { return rebuilds_; }
+  std::size_t neighbour_pairs() const { return pair_j_.size(); }
+
+ private:
+  void half_kick_and_drift();
+  void move_walls();
+  bool neighbours_stale() const;
+  void build_neighbours();
+  void compute_forces();
+  template <bool clip, bool bonds>
+  void pair_forces();
+  void gather_forces();
+  void wall_forces();
+  void final_kick();
+  void check_health() const;
+  void collect_breaks();
+  double wall_length(std::size_t w) const;
+  const ContactLawParams& wall_params(int particle_species, int wall_species) const;
+
+  DemConfig config_;
+  std::vector<std::string> species_names_;
+  int n_species_ = 0;
+  std::vector<ContactLawParams> pair_params_;       // n_species² (mixed)
+  std::vector<ContactLawParams> wall_pair_params_;  // n_species × (n_species + 1): last = frictionless
+  ParticleArrays p_;
+  std::vector<WallState> walls_;
+
+  // predicted full-step velocities for the dashpots (SPEC §1.2)
+  std::vector<double> vx_pred_, vy_pred_, omega_pred_;
+  std::vector<double> x_at_build_, y_at_build_;
+  std::vector<double> dissipated_;  // cumulative, per owning particle
+
+  // Verlet list (half list, CSR by the lower index, rows sorted by j) and pair data
+  std::vector<std::int32_t> row_begin_;   // n + 1
+  std::vector<std::int32_t> pair_j_;
+  std::vector<ContactState> contact_;
+  std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // force on i
+  std::vector<std::int32_t> reverse_begin_, reverse_pair_;  // pairs where the particle is j
+  // near-wall lists: per wall, particles within the skin at the last build
+  struct WallContact {
+    std::int32_t particle;
+    ContactState state;
+  };
+  std::vector<std::vector<WallContact>> wall_contacts_;
+  std::vector<double> wall_displacement_at_build_;
+
+  BondStrength bond_strength_;
+  bool any_bond_ = false;
+  BreakCounters breaks_;
+  std::vector<std::int32_t> breaks_per_particle_;
+  int pending_breaks_ = 0;
+
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  std::int64_t rebuilds_ = 0;
+  double wall_dissipated_ = 0.0;
+  double external_work_ = 0.0;
+  double max_displacement_ = 0.0;  // largest particle displacement since the last list build
+  // health check: the first contact over the overlap limit in this step
+  int bad_overlap_particle_ = -1;
+  double bad_overlap_ratio_ = 0.0;
+  std::string bad_overlap_partner_;
+};
+
+/// Builds a DemSystem from the scene structs (SI): the scene loader and the tests share this.
+/// Particles must already be expanded from generators into `solids.particles`.
+/// Throws lbdem::SceneError for unknown materials or non-physical values.
+/// `options` carries the switches a scene file does not (yet) expose.
+struct DemOptions {
+  bool clip_normal_tension = false;
+  bool brute_force_neighbours = false;
+  std::int64_t parallel_min_particles = 512;
+};
+DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const DemOptions& options = {});
+
+template <class Fn>
+void DemSystem::for_each_contact(Fn&& fn) const {
+  const std::size_t n = size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int32_t k = row_begin_[i]; k < row_begin_[i + 1]; ++k) {
+      const int j = pair_j_[k];
+      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+      const double overlap = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy);
+      if (overlap <= 0.0 && !contact_[k].bonded) continue;
+      const auto& law = pair_params(p_.species[i], p_.species[j]);
+      fn(ContactView{static_cast<int>(i), j, overlap, law.kn * overlap, &contact_[k]});
+    }
+  }
+}
+
+}  // namespace lbdem::dem
