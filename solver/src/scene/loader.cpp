@@ -433,7 +433,7 @@ Scene load_scene_json(const json& input, const std::vector<std::string>& overrid
       throw SceneError("/solids/dt", "the LBM step must be an integer multiple of the DEM step");
   }
   check_geometry(sc);
-  sc.resolved = j;
+  sc.input = j;
   return sc;
 }
 

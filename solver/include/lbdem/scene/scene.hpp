@@ -206,14 +206,17 @@ struct Scene {
   std::vector<LoadingStage> loading;
   OutputScene output;
   StopScene stop;
-  /// The resolved scene (all defaults filled in), as written to the output folder.
-  nlohmann::json resolved;
+  /// The input after --set overrides (what the user wrote).
+  nlohmann::json input;
 };
 
 /// Loads and validates a scene file; throws SceneError (exit 2) naming the JSON path and rule.
 /// `overrides` are "json/path=value" strings (--set), applied before validation.
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene load_scene_json(const nlohmann::json& j, const std::vector<std::string>& overrides = {});
+/// The resolved scene: every field with its default filled in, generators expanded into
+/// particles. load_scene_json(resolved_scene_json(s)) reproduces s.
+nlohmann::json resolved_scene_json(const Scene& scene);
 /// Parses JSON text; malformed JSON is a SceneError at "/" with the parser's position.
 nlohmann::json parse_scene_text(const std::string& text);
 
