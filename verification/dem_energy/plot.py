@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""plot.py <results_dir> <out_dir>: energy error of one collision and drift over 1e4 collisions."""
+import csv
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return {h: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
+
+
+def main(results, out):
+    src = os.path.join(results, "dem_energy")
+    os.makedirs(out, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    p = os.path.join(src, "collision_energy_error.csv")
+    if os.path.exists(p):
+        d = read(p)
+        n = d["steps_per_contact"]
+        for k, v in d.items():
+            if k != "steps_per_contact":
+                axes[0].loglog(n, v, "o-", label=k.replace("energy_error_", "onset "))
+        axes[0].loglog(n, [d[list(d)[1]][0] * (n[0] / x) ** 3 for x in n], "k--", lw=0.8, label="slope 3")
+        axes[0].set_xlabel("t_c / δt")
+        axes[0].set_ylabel("|ΔE| / E, one collision")
+        axes[0].legend(fontsize=7)
+    p = os.path.join(src, "energy_drift_box.csv")
+    if os.path.exists(p):
+        d = read(p)
+        axes[1].plot(d["collisions"], d["relative_energy_change"], lw=0.8)
+        axes[1].set_xlabel("collisions")
+        axes[1].set_ylabel("(E − E0) / E0")
+        axes[1].set_title("16 discs in a box, t_c/δt = 50, undamped")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "dem_energy.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
