@@ -1,0 +1,204 @@
+// Requirement (issue 4, points 4–5), eqs. (10)–(13):
+//  * a disc sliding on a plane from v0 without spin starts rolling at t = v0/(3μg) with
+//    v = 2v0/3 (each within 1 %): sliding decelerates it at μg and spins it up at 2μg/r (I = ½mr²);
+//  * on an incline it rolls without slipping, a = (2/3) g sinθ, iff tanθ ≤ 3μ, and slips beyond
+//    with a = g (sinθ − μ cosθ) — both sides of the threshold are checked, and a sweep locates it;
+//  * oblique impact on a frictional wall (Chung & Ooi 2011 test 4, linear model): in the gross
+//    sliding regime tanθ ≥ 3μ(1+e) the tangential velocity changes by μ(1+e)v_n and the spin by
+//    2μ(1+e)v_n/r (rigid-body Coulomb impact theory) within 1 %.
+// The plane is a wall of the grains' material (a wall without a material is frictionless).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "lbdem/dem/dem_system.hpp"
+#include "reference.hpp"
+#include "results.hpp"
+
+namespace {
+using lbdem::verify::Reference;
+using lbdem::verify::Results;
+
+const Reference& ref() {
+  static Reference r("dem_friction");
+  return r;
+}
+
+constexpr double kRadius = 1e-3, kDensity = 2650.0, kKn = 2.5e4, kKs = 1e4, kMu = 0.3, kG = 9.81;
+double disc_mass() { return kDensity * std::numbers::pi * kRadius * kRadius; }
+double wall_contact_time() { return std::numbers::pi * std::sqrt(disc_mass() / kKn); }
+
+// A disc on (or flying at) the floor y = 0; gravity g(sinθ, −cosθ) tilts the floor into an incline.
+lbdem::dem::DemSystem disc_on_floor(double incline, lbdem::Vec2 velocity, double height, double zeta_n, bool gravity) {
+  lbdem::SolidsScene s;
+  lbdem::Material grain;
+  grain.density = kDensity;
+  grain.kn = kKn;
+  grain.ks = kKs;
+  grain.friction = kMu;
+  grain.damping_ratio = zeta_n;
+  grain.shear_damping_ratio = 1.0;  // quench the tangential spring oscillation of the stick phase
+  s.materials["grain"] = grain;
+  s.dt = wall_contact_time() / 50;
+  if (gravity) s.gravity = {kG * std::sin(incline), -kG * std::cos(incline)};
+  s.particles.push_back({"grain", {0.0, height}, kRadius, velocity, 0.0, false});
+  lbdem::Wall floor;
+  floor.name = "floor";
+  floor.point = {0.0, 0.0};
+  floor.normal = {0.0, 1.0};
+  floor.material = "grain";
+  s.walls.push_back(floor);
+  return lbdem::dem::make_dem(s, lbdem::Domain{{0.1, 0.01}, 1.0});
+}
+
+// Slip velocity of the contact point on the floor, vx + ω r (t = ẑ × n, n from disc to floor).
+double slip_velocity(const lbdem::dem::DemSystem& dem) {
+  const auto& p = dem.particles();
+  return p.vx[0] + p.omega[0] * p.radius[0];
+}
+
+TEST(Friction, SlidingDiscStartsRollingAtTheoreticalTimeAndSpeed) {
+  auto& res = Results::of("dem_friction");
+  const double v0 = 0.1;
+  const double resting = kRadius - disc_mass() * kG / kKn;  // equilibrium overlap mg/kn
+  auto dem = disc_on_floor(0.0, {v0, 0.0}, resting, 0.5, true);
+  const auto& p = dem.particles();
+  const double t_theory = v0 / (3 * kMu * kG), v_theory = 2 * v0 / 3;
+  std::vector<double> ts, vs, ws;
+  double t_roll = -1, v_roll = 0, prev_slip = slip_velocity(dem), prev_v = p.vx[0];
+  while (dem.time() < 3 * t_theory) {
+    dem.step();
+    const double slip = slip_velocity(dem);
+    if (t_roll < 0 && prev_slip > 0 && slip <= 0) {  // slip velocity reaches zero: rolling begins
+      const double f = prev_slip / (prev_slip - slip);
+      t_roll = dem.time() - dem.dt() * (1 - f);
+      v_roll = prev_v + f * (p.vx[0] - prev_v);
+    }
+    prev_slip = slip;
+    prev_v = p.vx[0];
+    ts.push_back(dem.time());
+    vs.push_back(p.vx[0]);
+    ws.push_back(-p.omega[0] * kRadius);
+  }
+  res.series("sliding_to_rolling", {"t", "v", "omega_r"}, {ts, vs, ws});
+  EXPECT_TRUE(res.check_against(ref(), "time rolling begins, v0/(3μg)", t_roll, t_theory, "rolling", "s"));
+  EXPECT_TRUE(res.check_against(ref(), "speed when rolling begins, 2v0/3", v_roll, v_theory, "rolling", "m/s"));
+  EXPECT_TRUE(res.check_against(ref(), "speed at 3 t_roll (rolling, no resistance)", p.vx[0], v_theory, "rolling", "m/s"));
+}
+
+struct InclineResult {
+  double acceleration;   // of the centre along the incline, fitted over the second half
+  double slip_distance;  // |Δ(x + rθ)| over the second half: contact-point travel
+};
+
+InclineResult roll_down(double incline, double duration) {
+  const double resting = kRadius - disc_mass() * kG * std::cos(incline) / kKn;
+  auto dem = disc_on_floor(incline, {0.0, 0.0}, resting, 0.5, true);
+  const auto& p = dem.particles();
+  double t_half = -1, v_half = 0, s_half = 0;
+  while (dem.time() < duration) {
+    dem.step();
+    if (t_half < 0 && dem.time() >= 0.5 * duration) {
+      t_half = dem.time();
+      v_half = p.vx[0];
+      s_half = p.x[0] + kRadius * p.theta[0];
+    }
+  }
+  return {(p.vx[0] - v_half) / (dem.time() - t_half), std::abs(p.x[0] + kRadius * p.theta[0] - s_half)};
+}
+
+TEST(Friction, InclineRollsIffTanThetaAtMostThreeMu) {
+  auto& res = Results::of("dem_friction");
+  const double duration = 0.04;
+  // No slip means the contact point moves no more than the elastic tangential spring allows.
+  const double elastic_travel = kMu * disc_mass() * kG / kKs;
+  std::vector<double> ratio, a_over_gsin, slip, a_theory;
+  double onset = -1;
+  for (double r : {0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.05, 1.1, 1.2, 1.3, 1.5}) {
+    const double theta = std::atan(r * 3 * kMu);
+    const InclineResult out = roll_down(theta, duration);
+    const bool rolls = r <= 1.0;
+    const double a_exact = rolls ? 2.0 / 3.0 * kG * std::sin(theta) : kG * (std::sin(theta) - kMu * std::cos(theta));
+    ratio.push_back(r);
+    a_over_gsin.push_back(out.acceleration / (kG * std::sin(theta)));
+    a_theory.push_back(a_exact / (kG * std::sin(theta)));
+    slip.push_back(out.slip_distance);
+    if (onset < 0 && out.slip_distance > elastic_travel) onset = r;
+    const std::string tag = "tanθ/3μ = " + std::to_string(r).substr(0, 4);
+    if (r == 0.9 || r == 1.1) {
+      EXPECT_TRUE(res.check_against(ref(), std::string(rolls ? "rolling" : "slipping") + " acceleration, " + tag,
+                                    out.acceleration, a_exact, "incline_acceleration", "m/s²"));
+      if (rolls)
+        EXPECT_TRUE(res.check(ref(), "contact-point travel / elastic limit μmg/ks, " + tag,
+                              out.slip_distance / elastic_travel, "no_slip"));
+      else
+        EXPECT_TRUE(res.check(ref(), "contact-point travel / elastic limit μmg/ks, " + tag,
+                              out.slip_distance / elastic_travel, "slip"));
+    }
+  }
+  res.series("incline_sweep", {"tan_theta_over_3mu", "a_over_g_sin", "a_theory_over_g_sin", "slip_distance"},
+             {ratio, a_over_gsin, a_theory, slip});
+  EXPECT_TRUE(res.check(ref(), "first swept tanθ/3μ that slips", onset, "slip_onset", "slip_onset"));
+}
+
+struct Rebound {
+  double vn_before, vt_before, vn_after, vt_after, omega_after;
+};
+
+Rebound oblique_impact(double angle, double zeta) {
+  const double speed = 0.1;
+  auto dem = disc_on_floor(0.0, {speed * std::sin(angle), -speed * std::cos(angle)},
+                           kRadius + 0.1 * speed * wall_contact_time(), zeta, false);
+  const auto& p = dem.particles();
+  Rebound r{-p.vy[0], p.vx[0], 0, 0, 0};
+  bool touched = false;
+  while (true) {
+    dem.step();
+    if (dem.monitors().wall_contacts > 0) touched = true;
+    else if (touched) break;
+  }
+  r.vn_after = p.vy[0];
+  r.vt_after = p.vx[0];
+  r.omega_after = p.omega[0];
+  return r;
+}
+
+TEST(Friction, ObliqueImpactGrossSlidingMatchesRigidBodyTheory) {
+  auto& res = Results::of("dem_friction");
+  std::vector<double> angles, tan_ratio, et, spin, et_rigid, spin_rigid;
+  // e = 1 (ζ = 0): the normal force never pulls, so the tangential impulse is exactly μ times
+  // the normal impulse while sliding; with a dashpot the tension at the end of contact carries
+  // no friction and the theory would need the compressive impulse instead.
+  for (int deg = 5; deg <= 85; deg += 5) {
+    const double angle = deg * std::numbers::pi / 180;
+    const Rebound r = oblique_impact(angle, 0.0);
+    const double e = r.vn_after / r.vn_before;
+    const double onset = 3 * kMu * (1 + e);  // tanθ at which sliding lasts the whole contact
+    const double vc_before = r.vt_before, vc_after = r.vt_after + r.omega_after * kRadius;
+    angles.push_back(deg);
+    tan_ratio.push_back(std::tan(angle) / onset);
+    et.push_back(vc_after / vc_before);
+    spin.push_back(-r.omega_after * kRadius / r.vn_before);
+    // rigid-body Coulomb theory (Brach; Maw, Barber & Fawcett): sliding throughout, else the
+    // contact point ends at rest (e_t = 0), spin then 2/3 of the rolling value.
+    const bool sliding = std::tan(angle) >= onset;
+    et_rigid.push_back(sliding ? 1 - onset / std::tan(angle) : 0.0);
+    spin_rigid.push_back(sliding ? 2 * kMu * (1 + e) : 2.0 / 3.0 * std::tan(angle));
+    if (std::tan(angle) >= 1.2 * onset) {
+      const std::string tag = std::to_string(deg) + "°";
+      const double dvt = r.vt_before - r.vt_after, dw = -r.omega_after;
+      EXPECT_TRUE(res.check_against(ref(), "Δv_t / μ(1+e)v_n at " + tag, dvt / (kMu * (1 + e) * r.vn_before), 1.0,
+                                    "gross_sliding"));
+      EXPECT_TRUE(res.check_against(ref(), "Δω / (2μ(1+e)v_n/r) at " + tag, dw / (2 * kMu * (1 + e) * r.vn_before / kRadius),
+                                    1.0, "gross_sliding"));
+    }
+  }
+  res.series("oblique_impact", {"angle_deg", "tan_over_onset", "tangential_restitution", "spin_r_over_vn",
+                                "tangential_restitution_rigid", "spin_rigid"},
+             {angles, tan_ratio, et, spin, et_rigid, spin_rigid});
+  res.inform("sliding onset angle 3μ(1+e), e = 1", std::atan(6 * kMu) * 180 / std::numbers::pi, "deg");
+}
+
+}  // namespace
