@@ -195,6 +195,13 @@ void DemSystem::half_kick_and_drift() {
 // Walls move with the velocity chosen from the state at the start of the step. A servo wall
 // follows v = G (σ_target − σ_measured) along its inward normal with G = α A / (Σkn δt)
 // (issue 4; Itasca PFC servo): a fraction α of the elastic correction Δσ·A/Σkn per step.
+// σ_measured is the elastic (spring) stress Σkn α / A of the wall contacts, as in PFC, whose
+// contacts carry no dashpot. The wall contacts' dashpots see the wall velocity at once: read
+// from the total stress, they close a second loop of gain α ΣCn/(Σkn δt) per step (2.9 for
+// ζ = 0.1, kn = 2.5e4 N/m, m = 8.3e-3 kg, δt = 2e-5 s), and the wall flips between
+// ±max_velocity every step while the stress oscillates ±15 Pa around its target for ever
+// (issue 5: the biaxial consolidation never settled). Dividing G by Σkn δt + ΣCn instead would
+// be stable but 7× slower, and a proportional servo lags a dilating sample by v/G.
 void DemSystem::move_walls() {
   double max_kn = 0.0;
   for (const auto& law : pair_params_) max_kn = std::max(max_kn, law.kn);
@@ -206,7 +213,7 @@ void DemSystem::move_walls() {
         const double area = w.length * config_.thickness;
         const double stiffness = w.stiffness > 0.0 ? w.stiffness : max_kn;  // no contact: one contact's kn
         const double gain = stiffness > 0.0 ? w.motion.gain * area / (stiffness * config_.dt) : 0.0;
-        double v = gain * (w.motion.target_stress - w.stress);
+        double v = gain * (w.motion.target_stress - w.elastic_stress);
         if (w.motion.max_velocity > 0.0) v = std::clamp(v, -w.motion.max_velocity, w.motion.max_velocity);
         w.velocity = v;
         break;
@@ -608,7 +615,7 @@ void DemSystem::wall_forces() {
     const double nx = -wall.normal[0], ny = -wall.normal[1];  // from the disc towards the wall
     const double tx = -ny, ty = nx;
     const double wvx = wall.velocity * wall.normal[0], wvy = wall.velocity * wall.normal[1];
-    double normal_force = 0.0, tangential_force = 0.0, stiffness = 0.0;
+    double normal_force = 0.0, tangential_force = 0.0, stiffness = 0.0, elastic_force = 0.0;
     int contacts = 0;
     for (auto& wc : wall_contacts_[w]) {
       const int i = wc.particle;
@@ -638,6 +645,7 @@ void DemSystem::wall_forces() {
       normal_force += f.normal;
       tangential_force += -(fxi * -wall.normal[1] + fyi * wall.normal[0]);  // on the wall, along ẑ × normal
       stiffness += law.kn;
+      elastic_force += law.kn * normal_overlap;
       ++contacts;
       wall_dissipated_ += f.dissipated;
       external_work_ += (fxi * wvx + fyi * wvy) * dt;  // work of the moving wall on the disc
@@ -648,6 +656,7 @@ void DemSystem::wall_forces() {
     wall.contacts = contacts;
     wall.length = wall_length(w);
     wall.stress = wall.length > 0.0 ? normal_force / (wall.length * config_.thickness) : 0.0;
+    wall.elastic_stress = wall.length > 0.0 ? elastic_force / (wall.length * config_.thickness) : 0.0;
   }
 }
 

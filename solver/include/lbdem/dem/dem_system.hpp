@@ -62,6 +62,7 @@ struct WallState {
   double stiffness = 0.0;         // Σ kn of the touching contacts [N/m] (servo gain)
   double length = 0.0;            // [m] loaded length (span between the perpendicular walls)
   double stress = 0.0;            // [Pa] normal_force / (length × thickness), compressive positive
+  double elastic_stress = 0.0;    // [Pa] the spring part Σ kn α / (length × thickness): what a servo reads
   int contacts = 0;
 };
 
