@@ -114,7 +114,7 @@ void DemSystem::set_dt(double dt) {
 
 void DemSystem::refresh() {
   build_neighbours();
-  compute_forces();
+  compute_forces(/*kick=*/false);
   check_health();
 }
 
@@ -144,11 +144,10 @@ void DemSystem::step() {
   half_kick_and_drift();
   move_walls();
   if (neighbours_stale()) build_neighbours();
-  compute_forces();
-  final_kick();
+  compute_forces(/*kick=*/true);
   ++step_;
   time_ += config_.dt;
-  check_health();
+  report_health();
 }
 
 // Velocity Verlet, first half: v½ = v + ½δt·a, x += δt·v½. The dashpots of this step see the
@@ -225,25 +224,6 @@ void DemSystem::move_walls() {
   }
 }
 
-void DemSystem::final_kick() {
-  const std::int64_t n = static_cast<std::int64_t>(size());
-  const double half_dt = 0.5 * config_.dt;
-  double* vx = p_.vx.data();
-  double* vy = p_.vy.data();
-  double* w = p_.omega.data();
-  const double* fx = p_.fx.data();
-  const double* fy = p_.fy.data();
-  const double* tq = p_.torque.data();
-  const double* im = p_.inv_mass.data();
-  const double* ii = p_.inv_inertia.data();
-#pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles)
-  for (std::int64_t i = 0; i < n; ++i) {
-    vx[i] += half_dt * fx[i] * im[i];
-    vy[i] += half_dt * fy[i] * im[i];
-    w[i] += half_dt * tq[i] * ii[i];
-  }
-}
-
 // Health check (SPEC §6): non-finite state or an overlap beyond max_overlap_ratio × radius
 // stops the run with exit code 3 and names the step, the particle and the quantity.
 void DemSystem::check_health() const {
@@ -259,6 +239,17 @@ void DemSystem::check_health() const {
     if (!std::isfinite(x[i] + y[i] + vx[i] + vy[i] + w[i])) bad = std::min(bad, i);
   }
   if (bad < n) {
+    std::ostringstream q;
+    q << "non-finite state: v = (" << p_.vx[bad] << ", " << p_.vy[bad] << ") m/s, omega = " << p_.omega[bad] << " rad/s";
+    throw NumericalError(step_, place_of(static_cast<int>(bad), p_.x[bad], p_.y[bad]), q.str());
+  }
+  report_health();
+}
+
+// Throws for what the force pass and the kick flagged in this step.
+void DemSystem::report_health() const {
+  if (bad_state_particle_ >= 0) {
+    const std::int64_t bad = bad_state_particle_;
     std::ostringstream q;
     q << "non-finite state: v = (" << p_.vx[bad] << ", " << p_.vy[bad] << ") m/s, omega = " << p_.omega[bad] << " rad/s";
     throw NumericalError(step_, place_of(static_cast<int>(bad), p_.x[bad], p_.y[bad]), q.str());
@@ -429,6 +420,11 @@ void DemSystem::build_neighbours() {
   }
 
   // Near-wall lists: particles whose gap to the wall is below the skin, state carried over.
+  wall_fx_.resize(n, 0.0);
+  wall_fy_.resize(n, 0.0);
+  wall_torque_.resize(n, 0.0);
+  for (const auto& list : wall_contacts_)
+    for (const auto& wc : list) wall_fx_[wc.particle] = wall_fy_[wc.particle] = wall_torque_[wc.particle] = 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const auto& wall = walls_[w];
     std::vector<WallContact> fresh;
@@ -458,15 +454,19 @@ void DemSystem::build_neighbours() {
 
 // ------------------------------------------------------------------------------ forces
 
-void DemSystem::compute_forces() {
+// Contact forces (pairs in parallel, walls serially, each stored beside its contact), then one
+// pass per particle that sums them with gravity and the external force and — during a step —
+// completes velocity Verlet: v = v½ + ½δt·F/m. Fusing the sum and the kick saves a sweep and a
+// thread barrier per step.
+void DemSystem::compute_forces(bool kick) {
   const bool clip = config_.clip_normal_tension;
   if (any_bond_) {
     clip ? pair_forces<true, true>() : pair_forces<false, true>();
   } else {
     clip ? pair_forces<true, false>() : pair_forces<false, false>();
   }
-  gather_forces();
   wall_forces();
+  kick ? gather_forces<true>() : gather_forces<false>();
   if (pending_breaks_ > 0) collect_breaks();
 }
 
@@ -567,8 +567,21 @@ void DemSystem::pair_forces() {
   }
 }
 
+template <bool kick>
 void DemSystem::gather_forces() {
   const std::int64_t n = static_cast<std::int64_t>(size());
+  const double half_dt = 0.5 * config_.dt;
+  const double* wfx = wall_fx_.data();
+  const double* wfy = wall_fy_.data();
+  const double* wtq = wall_torque_.data();
+  const double* im = p_.inv_mass.data();
+  const double* ii = p_.inv_inertia.data();
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  double* vx = p_.vx.data();
+  double* vy = p_.vy.data();
+  double* w = p_.omega.data();
+  std::int64_t bad = n;
   const double gx = config_.gravity[0], gy = config_.gravity[1];
   const std::int32_t* begin = row_begin_.data();
   const std::int32_t* rbegin = reverse_begin_.data();
@@ -584,7 +597,7 @@ void DemSystem::gather_forces() {
   double* fx = p_.fx.data();
   double* fy = p_.fy.data();
   double* tq = p_.torque.data();
-#pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles)
+#pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : bad)
   for (std::int64_t i = 0; i < n; ++i) {
     double sx = efx[i] + m[i] * gx, sy = efy[i] + m[i] * gy, st = etq[i];
     for (std::int32_t k = begin[i]; k < begin[i + 1]; ++k) {
@@ -598,10 +611,20 @@ void DemSystem::gather_forces() {
       sy -= pfy[k];
       st += tqj[k];
     }
+    sx += wfx[i];
+    sy += wfy[i];
+    st += wtq[i];
     fx[i] = sx;
     fy[i] = sy;
     tq[i] = st;
+    if constexpr (kick) {
+      vx[i] += half_dt * sx * im[i];
+      vy[i] += half_dt * sy * im[i];
+      w[i] += half_dt * st * ii[i];
+      if (!std::isfinite(x[i] + y[i] + vx[i] + vy[i] + w[i])) bad = std::min(bad, i);
+    }
   }
+  bad_state_particle_ = bad < n ? bad : -1;
 }
 
 // Disc–wall contacts: the same contact law with the wall as a body of infinite mass moving
@@ -610,6 +633,8 @@ void DemSystem::gather_forces() {
 void DemSystem::wall_forces() {
   const bool clip = config_.clip_normal_tension;
   const double dt = config_.dt;
+  for (const auto& list : wall_contacts_)
+    for (const auto& wc : list) wall_fx_[wc.particle] = wall_fy_[wc.particle] = wall_torque_[wc.particle] = 0.0;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     WallState& wall = walls_[w];
     const double nx = -wall.normal[0], ny = -wall.normal[1];  // from the disc towards the wall
@@ -639,9 +664,9 @@ void DemSystem::wall_forces() {
       const ContactForce f =
           clip ? frictional_contact<true>(law, wc.state, kin) : frictional_contact<false>(law, wc.state, kin);
       const double fxi = -f.normal * nx + f.tangential * tx, fyi = -f.normal * ny + f.tangential * ty;
-      p_.fx[i] += fxi;
-      p_.fy[i] += fyi;
-      p_.torque[i] += ri * f.tangential;
+      wall_fx_[i] += fxi;
+      wall_fy_[i] += fyi;
+      wall_torque_[i] += ri * f.tangential;
       normal_force += f.normal;
       tangential_force += -(fxi * -wall.normal[1] + fyi * wall.normal[0]);  // on the wall, along ẑ × normal
       stiffness += law.kn;

@@ -10,7 +10,7 @@
 //   3. neighbour list       rebuilt when a particle or wall moved more than half the skin
 //   4. forces               pair contacts → per-particle gather → wall contacts → gravity and
 //                           external (hydrodynamic) forces
-//   5. final kick:          v = v½ + ½δt·a_new
+//   5. final kick:          v = v½ + ½δt·a_new (fused with the force sum of 4)
 //   6. health check         overlap / radius and finiteness → lbdem::NumericalError (exit 3)
 //
 // Determinism: pair forces are written per pair (each pair is owned by its lower index), then
@@ -167,13 +167,14 @@ class DemSystem {
   void move_walls();
   bool neighbours_stale() const;
   void build_neighbours();
-  void compute_forces();
+  void compute_forces(bool kick);
   template <bool clip, bool bonds>
   void pair_forces();
+  template <bool kick>
   void gather_forces();
   void wall_forces();
-  void final_kick();
-  void check_health() const;
+  void check_health() const;   // full scan (after refresh)
+  void report_health() const;  // what the last step flagged
   void collect_breaks();
   double wall_length(std::size_t w) const;
   const ContactLawParams& wall_params(int particle_species, int wall_species) const;
@@ -204,6 +205,7 @@ class DemSystem {
   };
   std::vector<std::vector<WallContact>> wall_contacts_;
   std::vector<double> wall_displacement_at_build_;
+  std::vector<double> wall_fx_, wall_fy_, wall_torque_;  // per particle, from the wall pass
 
   BondStrength bond_strength_;
   bool any_bond_ = false;
@@ -218,6 +220,7 @@ class DemSystem {
   double external_work_ = 0.0;
   double max_displacement_ = 0.0;  // largest particle displacement since the last list build
   // health check: the first contact over the overlap limit in this step
+  std::int64_t bad_state_particle_ = -1;  // first non-finite particle after the kick
   int bad_overlap_particle_ = -1;
   double bad_overlap_ratio_ = 0.0;
   std::string bad_overlap_partner_;
