@@ -1,0 +1,146 @@
+#pragma once
+// lbdem::lbm::Fluid — the D2Q9 lattice Boltzmann fluid (SPEC.md §1.1), in lattice units.
+//
+// What a step does (Fluid::step):
+//   1. boundary links: periodic halo copies, then halfway bounce-back with the moving-wall term
+//      (eq. 16) for every link from a fluid node into a solid node (domain walls are a solid
+//      halo, particles are solid nodes inside the domain). The bounced population is written
+//      into the solid node's slot that the fluid node pulls from, so the kernel needs no branch;
+//   2. the fused pull stream–collide kernel over the runs of fluid nodes of each row (solid
+//      nodes are skipped, SPEC.md §5), templated on collision operator and precision;
+//   3. Zou–He nodes (on-node velocity/pressure sides) go through the same node routine with the
+//      unknown populations rebuilt between streaming and collision.
+// The stored state is post-collision, f̃(t). Density and velocity at time t follow from it with
+// the Guo identities (collision/collision.hpp): ρ = Σ f̃, ρu = Σ f̃ e − F/2, equal to
+// ρu = Σ f e + F/2 of the pre-collision populations.
+//
+// Precision is a run-time choice behind this non-template facade: a std::variant over the
+// double and float engines is chosen once at construction; the inner loops have no virtual
+// calls. Not thread-safe: call from one thread (the kernels are OpenMP-parallel inside).
+//
+// Solid nodes, for the coupling (SPEC.md §1.4): set_solid() marks a node inside the domain as
+// solid with a velocity. The fluid recomputes its link list and its fluid runs lazily before
+// the next step. The per-link hooks:
+//   - set_link_velocity(fn): u_w per link (e.g. U + ω × (x_w − R) at the link midpoint
+//     x_w = x_f + ½e_α, SPEC.md §1.4) instead of the solid node's velocity;
+//   - set_link_observer(fn): called for every link in each step with f̃_α(x_f, t) (leaving the
+//     fluid towards the solid) and the bounced f_ᾱ(x_f, t+1) — the two terms of the momentum
+//     exchange (eq. 17): ΔP = e_α (f̃_α + f_ᾱ). Both hooks run serially in link order.
+// A node that stops being solid keeps stale populations: refill it (e.g. Aidun's rule,
+// eqs. 20–23) with set_equilibrium() before the next step.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "lbdem/boundary/boundary.hpp"
+#include "lbdem/scene/scene.hpp"
+#include "lbdem/units/units.hpp"
+
+namespace lbdem::lbm {
+
+using Vec = std::array<double, 2>;
+
+/// Everything the fluid needs, in lattice units (δx = δt = 1, ρ0 = 1).
+struct FluidParams {
+  int nx = 0, ny = 0;  // fluid nodes per direction (the halo is added internally)
+  double tau = 1.0;    // relaxation time, ν = (τ − ½)/3 (eq. 2); TRT: τ⁺
+  CollisionOperator collision = CollisionOperator::BGK;
+  double trt_magic = 3.0 / 16.0;  // Λ = (τ⁺ − ½)(τ⁻ − ½)
+  Precision precision = Precision::Double;
+  /// Body force density F (Guo forcing), constant in space and time. With ρ0 = 1 it equals
+  /// the body acceleration in lattice units; a pressure gradient enters as F = −∇p.
+  Vec body_force{0.0, 0.0};
+  std::array<BoundaryParams, 4> boundaries{};  // x_min, x_max, y_min, y_max (lbdem::Side)
+  Vec initial_velocity{0.0, 0.0};
+  double initial_density = 1.0;
+  /// How the fast kernel writes the new lattice: Auto picks non-temporal (streaming) stores
+  /// when the two lattices exceed 48 MiB (they then cannot live in the cache between steps).
+  enum class Stores { Auto, Cached, Streaming };
+  Stores stores = Stores::Auto;
+};
+
+/// The SI scene → lattice conversion used by the scene loader and the tests alike:
+/// τ from the scene (or eq. 2 from dt), F = ρ0 g + (−∇p) in lattice units, wall and inflow
+/// velocities in lattice units, Zou–He pressure: gauge p [Pa] → ρ = 1 + 3 p_lat (eq. 8).
+FluidParams fluid_params_from_scene(const FluidScene& scene, const Units& units, int nx, int ny);
+
+/// A link from fluid node (x, y) along e_direction into a solid node (possibly in the halo).
+struct SolidLink {
+  int x, y;
+  int direction;  // α, pointing from the fluid node into the solid node
+  int solid_x() const { return x + d2q9::ex[direction]; }
+  int solid_y() const { return y + d2q9::ey[direction]; }
+};
+
+class Fluid {
+ public:
+  using LinkVelocity = std::function<Vec(const SolidLink&)>;
+  using LinkObserver = std::function<void(const SolidLink&, double f_out, double f_back)>;
+
+  /// Throws std::invalid_argument for sizes < 1, τ ≤ ½, Λ ≤ 0, unpaired periodic sides,
+  /// two adjacent Zou–He sides (the corner would be undefined) and MRT (not implemented).
+  explicit Fluid(const FluidParams& params);
+  ~Fluid();
+  Fluid(Fluid&&) noexcept;
+  Fluid& operator=(Fluid&&) noexcept;
+
+  const FluidParams& params() const { return params_; }
+  int nx() const { return params_.nx; }
+  int ny() const { return params_.ny; }
+  /// Steps taken since construction.
+  std::int64_t steps() const { return steps_; }
+
+  /// One time step with the fast kernel.
+  void step();
+  /// One time step with the plain reference kernel (a serial loop over all nodes with a flag
+  /// test and no fusion tricks), for testing the fast kernel against it.
+  void step_reference();
+
+  // -------------------------------------------------------------- fields (time t = steps())
+  /// Density ρ (eq. 6) at a node; NaN at solid nodes.
+  double density(int x, int y) const;
+  /// Velocity u = (Σ f e + F/2)/ρ (Guo); the solid velocity at solid nodes.
+  Vec velocity(int x, int y) const;
+  /// Whole fields, row-major (index x + nx·y), resized as needed.
+  void fields(std::vector<double>& rho, std::vector<double>& ux, std::vector<double>& uy) const;
+  /// Stored post-collision population f̃_i (full value, not the deviation).
+  double population(int x, int y, int i) const;
+  void set_population(int x, int y, int i, double f);
+  /// Sets the node to the state of density ρ and velocity u (post-collision storage form).
+  void set_equilibrium(int x, int y, double rho, Vec u);
+
+  // -------------------------------------------------------------- monitors
+  /// Σ ρ over fluid nodes (eq. 6), summed in double in a fixed order.
+  double total_mass() const;
+  /// Σ ρu over fluid nodes, with ρu = Σ f e + F/2.
+  Vec total_momentum() const;
+  double max_speed() const;
+  /// max |u| / c_s, c_s = 1/√3.
+  double max_mach() const;
+  std::size_t fluid_node_count() const;
+  /// Throws lbdem::NumericalError(step, "node (x, y)", "density = nan") at the first fluid node
+  /// (row-major order) whose density is non-finite or ≤ 0, whose velocity is non-finite, or
+  /// whose Mach number exceeds mach_limit.
+  void check_health(std::int64_t step, double mach_limit = std::numeric_limits<double>::infinity()) const;
+
+  // -------------------------------------------------------------- geometry (coupling)
+  void set_solid(int x, int y, bool solid, Vec velocity = {0.0, 0.0});
+  bool is_solid(int x, int y) const;
+  void set_solid_velocity(int x, int y, Vec velocity);
+  /// Current links from fluid into solid nodes, walls included (rebuilt if the geometry changed).
+  const std::vector<SolidLink>& solid_links();
+  void set_link_velocity(LinkVelocity fn);
+  void set_link_observer(LinkObserver fn);
+
+  struct Impl;
+
+ private:
+  FluidParams params_;
+  std::int64_t steps_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lbdem::lbm

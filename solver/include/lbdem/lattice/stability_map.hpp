@@ -1,0 +1,27 @@
+#pragma once
+// The measured stability map of the D2Q9 fluid: the largest lid Mach number Ma = U/c_s that a
+// lid-driven cavity survives, against τ, for BGK and TRT (Λ = 3/16). Measured by
+// verification/lbm_stability (bisection, criterion in reference-data/lbm_stability/meta.json)
+// and compiled in from reference-data/lbm_stability/stability_map.csv (a test keeps the two
+// equal). `lbdem check` refuses scenes whose expected Mach lies above the map.
+#include <span>
+
+#include "lbdem/scene/scene.hpp"
+
+namespace lbdem::lbm {
+
+struct StabilityPoint {
+  double tau;
+  double max_mach_bgk;
+  double max_mach_trt;
+};
+
+/// The compiled table, ordered by τ.
+std::span<const StabilityPoint> stability_map();
+
+/// Largest stable Mach number at τ, linearly interpolated between measured points. Returns
+/// NaN when τ lies outside the measured range [first τ, last τ] (no extrapolation: the caller
+/// should then say that the scene is outside the measured stability map), and for MRT.
+double max_stable_mach(CollisionOperator op, double tau);
+
+}  // namespace lbdem::lbm
