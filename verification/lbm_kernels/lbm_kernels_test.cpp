@@ -1,0 +1,249 @@
+// Requirements (issue 3 item 5, §1.1 monitors, SPEC.md §6):
+// - the fast kernel (fused runs, OpenMP, cached or non-temporal stores) equals the plain
+//   reference kernel bit for bit, in double and float, BGK and TRT, with walls, a moving lid,
+//   a solid obstacle, a body force and Zou–He velocity/pressure sides;
+// - 1 and 2 threads give bitwise identical states;
+// - solid nodes are not collided (their stored populations do not change);
+// - check_health names the step, the node and the quantity (NumericalError → exit 3);
+// - the per-link hook gives the momentum exchange (eq. 17): at steady state the force on all
+//   walls and obstacles balances the body force.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "lbdem/core/error.hpp"
+#include "lbdem/lattice/fluid.hpp"
+#include "reference.hpp"
+#include "results.hpp"
+
+namespace {
+
+using lbdem::CollisionOperator;
+using lbdem::Precision;
+using lbdem::lbm::BoundaryType;
+using lbdem::lbm::Fluid;
+using lbdem::lbm::FluidParams;
+using lbdem::verify::Reference;
+using lbdem::verify::Results;
+
+const Reference& ref() {
+  static const Reference r("lbm_kernels");
+  return r;
+}
+
+enum class Scenario { Cavity, PressureChannel, VelocityInlet };
+
+FluidParams make(Scenario scenario, CollisionOperator op, Precision precision, FluidParams::Stores stores, int nx, int ny) {
+  FluidParams p;
+  p.nx = nx;
+  p.ny = ny;
+  p.tau = 0.7;
+  p.collision = op;
+  p.precision = precision;
+  p.stores = stores;
+  p.trt_magic = 0.25;
+  switch (scenario) {
+    case Scenario::Cavity:  // walls all round, moving lid, body force
+      for (int s = 0; s < 4; ++s) p.boundaries[s].type = BoundaryType::BounceBack;
+      p.boundaries[lbdem::kYMax].velocity = {0.08, 0.0};
+      p.body_force = {2e-5, -1e-5};
+      break;
+    case Scenario::PressureChannel:
+      p.boundaries[lbdem::kXMin] = {BoundaryType::Pressure, {0, 0}, 1.004};
+      p.boundaries[lbdem::kXMax] = {BoundaryType::Pressure, {0, 0}, 0.998};
+      p.boundaries[lbdem::kYMin].type = BoundaryType::BounceBack;
+      p.boundaries[lbdem::kYMax].type = BoundaryType::BounceBack;
+      break;
+    case Scenario::VelocityInlet:  // velocity in at y_min, pressure out at y_max, x periodic
+      p.boundaries[lbdem::kYMin] = {BoundaryType::Velocity, {0.01, 0.03}, 1.0};
+      p.boundaries[lbdem::kYMax] = {BoundaryType::Pressure, {0, 0}, 1.0};
+      p.body_force = {1e-5, 0.0};
+      break;
+  }
+  return p;
+}
+
+void add_obstacle(Fluid& f) {
+  const double cx = 0.4 * f.nx(), cy = 0.5 * f.ny(), r = 0.15 * std::min(f.nx(), f.ny());
+  for (int y = 0; y < f.ny(); ++y)
+    for (int x = 1; x < f.nx() - 1; ++x)
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r && y > 0 && y < f.ny() - 1)
+        f.set_solid(x, y, true, {0.01, -0.02});  // a moving body: eq. (16) on its links
+}
+
+/// Max |difference| over all populations of all fluid nodes, and the count of differing values.
+std::pair<double, long> compare(const Fluid& a, const Fluid& b) {
+  double worst = 0.0;
+  long differing = 0;
+  for (int y = 0; y < a.ny(); ++y)
+    for (int x = 0; x < a.nx(); ++x) {
+      if (a.is_solid(x, y)) continue;
+      for (int i = 0; i < 9; ++i) {
+        const double pa = a.population(x, y, i), pb = b.population(x, y, i);
+        if (std::memcmp(&pa, &pb, sizeof(double)) != 0) ++differing;
+        worst = std::max(worst, std::abs(pa - pb));
+      }
+    }
+  return {worst, differing};
+}
+
+TEST(LbmKernels, FastEqualsReference) {
+  Results& res = Results::of("lbm_kernels");
+  const int steps = static_cast<int>(ref().value("steps"));
+  long total_differing = 0;
+  for (Scenario scenario : {Scenario::Cavity, Scenario::PressureChannel, Scenario::VelocityInlet})
+    for (CollisionOperator op : {CollisionOperator::BGK, CollisionOperator::TRT})
+      for (Precision precision : {Precision::Double, Precision::Float})
+        for (auto stores : {FluidParams::Stores::Cached, FluidParams::Stores::Streaming}) {
+          const FluidParams p = make(scenario, op, precision, stores, 203, 77);
+          Fluid fast(p), plain(p);
+          add_obstacle(fast);
+          add_obstacle(plain);
+          for (int s = 0; s < steps; ++s) {
+            fast.step();
+            plain.step_reference();
+          }
+          fast.check_health(steps);
+          const auto [worst, differing] = compare(fast, plain);
+          total_differing += differing;
+          const std::string tag = std::string(scenario == Scenario::Cavity ? "cavity" : scenario == Scenario::PressureChannel
+                                                                                   ? "Zou-He pressure channel"
+                                                                                   : "Zou-He velocity inlet") +
+                                  ", " + (op == CollisionOperator::BGK ? "BGK" : "TRT") + ", " +
+                                  (precision == Precision::Double ? "double" : "float") + ", " +
+                                  (stores == FluidParams::Stores::Cached ? "cached stores" : "non-temporal stores");
+          EXPECT_TRUE(res.check(ref(), "max |fast − reference| after " + std::to_string(steps) + " steps, " + tag, worst,
+                                "fast_vs_reference"));
+          res.inform("populations differing in any bit, " + tag, double(differing));
+        }
+  res.inform("bitwise identical (all cases): 1 = yes", total_differing == 0 ? 1.0 : 0.0);
+}
+
+TEST(LbmKernels, ThreadCountDoesNotChangeTheResult) {
+  Results& res = Results::of("lbm_kernels");
+  // Large enough to run the kernel in parallel (≥ 16384 fluid nodes).
+  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, Precision::Double, FluidParams::Stores::Auto, 256, 128);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Fluid f(p);
+    add_obstacle(f);
+    for (int s = 0; s < 50; ++s) f.step();
+    return f;
+  };
+  const Fluid one = run(1);
+  const Fluid two = run(2);
+  omp_set_num_threads(2);
+  const auto [worst, differing] = compare(one, two);
+  EXPECT_TRUE(res.check(ref(), "populations differing between 1 and 2 threads", double(differing), "threads"));
+  (void)worst;
+}
+
+TEST(LbmKernels, SolidNodesAreNotCollided) {
+  Results& res = Results::of("lbm_kernels");
+  FluidParams p = make(Scenario::Cavity, CollisionOperator::BGK, Precision::Double, FluidParams::Stores::Auto, 64, 64);
+  Fluid f(p);
+  add_obstacle(f);
+  // The centre of the obstacle has no fluid neighbour: no link writes into it, so if it is
+  // skipped by the kernel, its populations stay as they are, in both lattices.
+  const int cx = static_cast<int>(0.4 * 64), cy = 32;
+  ASSERT_TRUE(f.is_solid(cx, cy));
+  f.set_population(cx, cy, 3, 0.123);
+  f.step();
+  f.step();
+  EXPECT_TRUE(res.check_against(ref(), "interior solid population after 2 steps", f.population(cx, cy, 3), 0.123, "solid_untouched"));
+  EXPECT_TRUE(std::isnan(f.density(cx, cy)));
+}
+
+TEST(LbmKernels, HealthCheckNamesStepPlaceAndQuantity) {
+  FluidParams p = make(Scenario::Cavity, CollisionOperator::BGK, Precision::Double, FluidParams::Stores::Auto, 32, 24);
+  {
+    Fluid f(p);
+    f.step();
+    EXPECT_NO_THROW(f.check_health(1));
+    f.set_population(7, 5, 2, std::nan(""));
+    try {
+      f.check_health(42);
+      ADD_FAILURE() << "no NumericalError for a NaN population";
+    } catch (const lbdem::NumericalError& e) {
+      EXPECT_EQ(e.step(), 42);
+      EXPECT_EQ(e.place(), "node (7, 5)");
+      EXPECT_EQ(e.quantity(), "density = nan");
+    }
+  }
+  {
+    Fluid f(p);
+    f.set_equilibrium(3, 4, -0.5, {0.0, 0.0});
+    try {
+      f.check_health(7);
+      ADD_FAILURE() << "no NumericalError for a negative density";
+    } catch (const lbdem::NumericalError& e) {
+      EXPECT_EQ(e.place(), "node (3, 4)");
+      EXPECT_EQ(e.quantity().rfind("density = -0.5", 0), 0u) << e.quantity();
+    }
+  }
+  {
+    Fluid f(p);
+    f.set_equilibrium(10, 11, 1.0, {0.3, 0.0});  // Ma = 0.52
+    EXPECT_NO_THROW(f.check_health(1));
+    try {
+      f.check_health(9, 0.5);
+      ADD_FAILURE() << "no NumericalError above the Mach bound";
+    } catch (const lbdem::NumericalError& e) {
+      EXPECT_EQ(e.place(), "node (10, 11)");
+      EXPECT_NE(e.quantity().find("Mach"), std::string::npos) << e.quantity();
+    }
+  }
+  // A blow-up is caught by the health check within the steps it takes to become non-finite.
+  {
+    FluidParams q = make(Scenario::Cavity, CollisionOperator::BGK, Precision::Double, FluidParams::Stores::Auto, 32, 32);
+    q.tau = 0.5005;
+    q.boundaries[lbdem::kYMax].velocity = {0.5, 0.0};
+    Fluid f(q);
+    bool caught = false;
+    for (int s = 1; s <= 20000 && !caught; ++s) {
+      f.step();
+      try {
+        f.check_health(s);
+      } catch (const lbdem::NumericalError& e) {
+        caught = true;
+        Results::of("lbm_kernels").inform("unstable cavity (τ = 0.5005, lid 0.5) stopped at step", double(e.step()), "",
+                                          e.what());
+      }
+    }
+    EXPECT_TRUE(caught);
+  }
+}
+
+TEST(LbmKernels, LinkHookGivesMomentumExchangeBalancingTheBodyForce) {
+  Results& res = Results::of("lbm_kernels");
+  FluidParams p;
+  p.nx = 48;
+  p.ny = 24;
+  p.tau = 0.9;
+  p.collision = CollisionOperator::TRT;
+  p.body_force = {2e-6, 0.0};
+  p.boundaries[lbdem::kYMin].type = BoundaryType::BounceBack;
+  p.boundaries[lbdem::kYMax].type = BoundaryType::BounceBack;
+  Fluid f(p);
+  for (int y = 8; y < 16; ++y)
+    for (int x = 20; x < 26; ++x) f.set_solid(x, y, true);
+  for (int s = 0; s < 40000; ++s) f.step();
+  double force_x = 0.0, force_y = 0.0;
+  // Eq. (17): each link transfers e_α (f̃_α + f_ᾱ) per step to the solid.
+  f.set_link_observer([&](const lbdem::lbm::SolidLink& l, double f_out, double f_back) {
+    force_x += lbdem::lbm::d2q9::ex[l.direction] * (f_out + f_back);
+    force_y += lbdem::lbm::d2q9::ey[l.direction] * (f_out + f_back);
+  });
+  f.step();
+  const double body_force_total = p.body_force[0] * double(f.fluid_node_count());
+  EXPECT_TRUE(res.check_against(ref(), "momentum exchange on walls + obstacle / total body force", force_x / body_force_total,
+                                1.0, "force_balance"));
+  EXPECT_TRUE(res.check_against(ref(), "transverse momentum exchange / total body force", force_y / body_force_total, 0.0,
+                                "force_balance"));
+}
+
+}  // namespace
