@@ -311,4 +311,38 @@ TEST(Restitution, OnsetPhaseSweepAndClipping) {
              "exp(−πζ/√(1−ζ²)) = " + std::to_string(e_exact) + " applies to the unclipped law only");
 }
 
+// DKT short-range repulsion (SPEC §4, Glowinski et al. 2001): F_i = (1/ε)(X_i − X_j)(R_i + R_j
+// + ρ − d)² between discs that do not touch, none beyond the range. A closed form: the force
+// after construction must equal it to round-off.
+TEST(Repulsion, GlowinskiForceBetweenNonTouchingDiscs) {
+  auto& res = Results::of("dem_contact");
+  const double range = 2e-4, stiffness = 1e7;
+  for (double gap : {0.5 * range, 1.5 * range}) {
+    lbdem::SolidsScene s;
+    lbdem::Material grain;
+    grain.density = kDensity;
+    grain.kn = kKn;
+    s.materials["grain"] = grain;
+    s.dt = 1e-6;
+    s.repulsion_range = range;
+    s.repulsion_stiffness = stiffness;
+    const double d = 2 * kRadius + gap;
+    s.particles.push_back({"grain", {0.0, 0.0}, kRadius, {0, 0}, 0, false});
+    s.particles.push_back({"grain", {d * 0.6, d * 0.8}, kRadius, {0, 0}, 0, false});
+    auto dem = lbdem::dem::make_dem(s, lbdem::Domain{{0.01, 0.01}, 1.0});
+    const double left = std::max(0.0, 2 * kRadius + range - d);
+    const double expected = stiffness * d * left * left;  // |F| on disc 0, directed away from disc 1
+    const auto& p = dem.particles();
+    const double fx = p.fx[0], fy = p.fy[0];
+    if (gap < range) {
+      EXPECT_TRUE(res.check_against(ref(), "repulsion force at gap ρ/2", std::hypot(fx, fy), expected, "repulsion", "N"));
+      EXPECT_LT(fx, 0.0);  // disc 0 is pushed away from disc 1 (which lies at +x, +y)
+      EXPECT_NEAR(fy / fx, 0.8 / 0.6, 1e-12);
+      EXPECT_EQ(p.fx[1], -fx);  // action = reaction
+    } else {
+      EXPECT_EQ(std::hypot(fx, fy), 0.0) << "repulsion beyond its range";
+    }
+  }
+}
+
 }  // namespace

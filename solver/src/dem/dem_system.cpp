@@ -92,9 +92,9 @@ DemSystem::DemSystem(DemConfig config, std::vector<std::string> species_names,
     for (double r : p_.radius) r_min = std::min(r_min, r);
     config_.skin = std::isfinite(r_min) ? 0.1 * r_min : 1e-3;
   }
-  vx_pred_ = p_.vx;
-  vy_pred_ = p_.vy;
-  omega_pred_ = p_.omega;
+  // Pairs absent from the list must stay beyond the repulsion range until the next rebuild.
+  if (config_.repulsion_range > 0.0 && config_.skin <= 2.0 * config_.repulsion_range)
+    config_.skin += 2.0 * config_.repulsion_range;
   dissipated_.assign(n, 0.0);
   breaks_per_particle_.assign(n, 0);
   wall_contacts_.resize(walls_.size());
@@ -113,6 +113,11 @@ void DemSystem::set_dt(double dt) {
 }
 
 void DemSystem::refresh() {
+  // Positions or velocities may have been changed from outside: the dashpots of this
+  // evaluation see the current velocity.
+  vx_pred_ = p_.vx;
+  vy_pred_ = p_.vy;
+  omega_pred_ = p_.omega;
   build_neighbours();
   compute_forces(/*kick=*/false);
   check_health();
@@ -267,7 +272,7 @@ void DemSystem::report_health() const {
 // ------------------------------------------------------------------------------ neighbours
 
 bool DemSystem::neighbours_stale() const {
-  const double skin = config_.skin;
+  const double skin = config_.skin - config_.repulsion_range;  // the part no interaction uses
   if (2.0 * max_displacement_ > skin) return true;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (max_displacement_ + std::abs(walls_[w].displacement - wall_displacement_at_build_[w]) > skin) return true;
@@ -499,6 +504,7 @@ void DemSystem::pair_forces() {
   const ContactLawParams* laws = pair_params_.data();
   const int ns = n_species_;
   const BondStrength bond = bond_strength_;
+  const double repulsion_range = config_.repulsion_range, repulsion_stiffness = config_.repulsion_stiffness;
   std::int64_t worst = std::numeric_limits<std::int64_t>::max();  // first pair over the limit
   int breaks = 0;
 #pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : worst) reduction(+ : breaks)
@@ -515,8 +521,14 @@ void DemSystem::pair_forces() {
       const bool bonded = bonds && c.bonded;
       if (d2 >= contact_distance * contact_distance && !bonded) {
         c.tangential_spring = 0.0;  // contact lost: the tangential spring is released
-        pfx[k] = 0.0;
-        pfy[k] = 0.0;
+        double repulsion = 0.0;     // DKT short-range repulsion (SPEC §4), scaled (X_i − X_j)
+        const double reach = contact_distance + repulsion_range;
+        if (repulsion_range > 0.0 && d2 < reach * reach) {
+          const double gap_left = reach - std::sqrt(d2);
+          repulsion = repulsion_stiffness * gap_left * gap_left;
+        }
+        pfx[k] = -repulsion * dx;
+        pfy[k] = -repulsion * dy;
         tqi[k] = 0.0;
         tqj[k] = 0.0;
         continue;

@@ -115,6 +115,8 @@ DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const DemOpt
   config.skin = solids.neighbour_skin;
   config.max_overlap_ratio = solids.max_overlap_ratio;
   config.clip_normal_tension = options.clip_normal_tension;
+  config.repulsion_range = solids.repulsion_range;
+  config.repulsion_stiffness = solids.repulsion_stiffness;
   config.brute_force_neighbours = options.brute_force_neighbours;
   config.parallel_min_particles = options.parallel_min_particles;
   return DemSystem(config, std::move(names), std::move(laws), std::move(p), std::move(walls));

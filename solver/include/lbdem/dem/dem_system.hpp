@@ -74,6 +74,11 @@ struct DemConfig {
   double skin = 0.0;               // [m] Verlet skin; 0 → 0.1 × smallest radius
   double max_overlap_ratio = 0.2;  // health check: overlap > ratio × smaller radius → exit 3
   bool clip_normal_tension = false;  // Fn ≥ 0 for unbonded contacts (see contact_law.hpp)
+  // Short-range repulsion between discs that do not touch (Glowinski et al. 2001 / Wan & Turek
+  // 2006, SPEC §4, for DKT): F_i = (1/ε)(X_i − X_j)(R_i + R_j + ρ − d)² [N] for
+  // R_i + R_j ≤ d ≤ R_i + R_j + ρ. 0 = off.
+  double repulsion_range = 0.0;      // ρ [m]
+  double repulsion_stiffness = 0.0;  // 1/ε [N/m³] (force per m³ of the formula's (X_i − X_j)·gap²)
   bool brute_force_neighbours = false;  // all-pairs search: the plain reference path for tests
   // Below this many particles the loops run serially: a parallel region then costs more than
   // the loop (on a loaded machine the barrier dominates). Results do not depend on it.
