@@ -7,7 +7,8 @@
 //
 // Tension at the end of contact is NOT clipped (Fn = kn α + Cn vn may be negative while α > 0);
 // the contact ends when α returns to zero, at t_c = π/ωd exactly, where the formula for e holds
-// as it is (SPEC §4). The clipped variant is measured for information.
+// as it is (SPEC §4). With DemOptions::clip_normal_tension (Fn ≥ 0) the contact ends earlier,
+// when kn α + Cn α' = 0, and e is checked against the closed form of that law instead.
 //
 // The dashpot force jumps at contact onset (and at the end, unclipped), and velocity Verlet
 // samples forces at step points. The convergence runs put the onset at δt/2 and use t_c/δt
@@ -301,14 +302,32 @@ TEST(Restitution, OnsetPhaseSweepAndClipping) {
   double lo = de50[0], hi = de50[0];
   for (double d : de50) lo = std::min(lo, d), hi = std::max(hi, d);
   res.inform("spread of Δe over onset phases (max − min), t_c/δt = 50", hi - lo);
-  // Clipped tension (Fn ≥ 0): the contact ends when Fn = 0 before α = 0, e is larger than the
-  // formula; compare with the ODE integrated the same way (reported, not a requirement).
+  // Clipped tension (Fn ≥ 0, `DemOptions::clip_normal_tension`): the contact ends when
+  // kn α + Cn α' = 0, before α = 0, at ωd t = π − atan(2βωd/(ω0² − 2β²)), β = ζω0 (ζ < 1/√2;
+  // Schwager & Pöschel 2007), and e = −α'(t_end)/v is larger than exp(−πζ/√(1−ζ²)).
   c.onset_phase = 0.5;
   c.clip = true;
-  c.steps_per_contact = 50;
-  const double e_clip = run_dem(c).restitution;
-  res.inform("e with clipped tension, ζ = 0.3, t_c/δt = 50", e_clip, "",
-             "exp(−πζ/√(1−ζ²)) = " + std::to_string(e_exact) + " applies to the unclipped law only");
+  std::vector<double> clip_ns{50, 100, 200};
+  for (double zeta : {0.3, 0.6}) {
+    c.zeta = zeta;
+    const double w0 = omega0(c), beta = zeta * w0, wd = w0 * std::sqrt(1 - zeta * zeta);
+    const double t_end = (std::numbers::pi - std::atan(2 * beta * wd / (w0 * w0 - 2 * beta * beta))) / wd;
+    const double e_clipped =
+        -std::exp(-beta * t_end) * (wd * std::cos(wd * t_end) - beta * std::sin(wd * t_end)) / wd;
+    std::vector<double> de, e_measured;
+    for (double n : clip_ns) {
+      c.steps_per_contact = static_cast<int>(n);
+      e_measured.push_back(run_dem(c).restitution);
+      de.push_back(std::abs(e_measured.back() - e_clipped));
+    }
+    const std::string zs = std::to_string(zeta).substr(0, 3);
+    EXPECT_TRUE(res.check_against(ref(), "e with clipped tension at t_c/δt = 50, ζ = " + zs, e_measured[0], e_clipped,
+                                  "restitution_50"));
+    res.inform("e with clipped tension, closed form, ζ = " + zs, e_clipped, "",
+               "unclipped formula gives " + std::to_string(analytic_restitution(zeta)));
+    EXPECT_TRUE(res.check(ref(), "fitted order of |Δe| with clipped tension, ζ = " + zs, fitted_order(clip_ns, de),
+                          "restitution_order", "restitution_order"));
+  }
 }
 
 // DKT short-range repulsion (SPEC §4, Glowinski et al. 2001): F_i = (1/ε)(X_i − X_j)(R_i + R_j
