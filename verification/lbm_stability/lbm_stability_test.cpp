@@ -1,0 +1,149 @@
+// Requirement (issue 3 item 7): for BGK and TRT the largest stable Mach number against τ
+// (0.501 … 1.0) in a lid-driven cavity at a fixed resolution, found by bisection with a clear
+// stability criterion; the measured map is stored in reference-data/lbm_stability/ and compiled
+// into the library (lbm::max_stable_mach), which `lbdem check` uses to refuse scenes outside it.
+//
+// The stability criterion (meta.json "criterion"): a run of the cavity with lid Mach Ma is
+// unstable when within its step budget any fluid node has a non-finite or non-positive density,
+// a non-finite velocity, or a speed above twice the lid speed (the cavity's physical maximum is
+// the lid speed); it is stable otherwise.
+//
+// LbmStability.FullMap (slow) re-measures the whole map and compares it with the stored CSV;
+// the fast tests check the compiled table against the CSV and a few points of the map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lbdem/core/error.hpp"
+#include "lbdem/lattice/fluid.hpp"
+#include "lbdem/lattice/stability_map.hpp"
+#include "reference.hpp"
+#include "results.hpp"
+
+namespace {
+
+using lbdem::CollisionOperator;
+using lbdem::lbm::BoundaryType;
+using lbdem::lbm::Fluid;
+using lbdem::lbm::FluidParams;
+using lbdem::verify::Reference;
+using lbdem::verify::Results;
+
+const Reference& ref() {
+  static const Reference r("lbm_stability");
+  return r;
+}
+
+/// Step budget of one run: `lid_passes` times the lid's transit time N/U, within [min, max].
+long step_budget(double lid_speed) {
+  const double n = ref().value("cavity_size");
+  const double steps = ref().value("lid_passes") * n / lid_speed;
+  return static_cast<long>(std::clamp(steps, ref().value("min_steps"), ref().value("max_steps")));
+}
+
+/// One cavity run; true when it meets the stability criterion above.
+bool stable(CollisionOperator op, double tau, double mach) {
+  const double cs = 1.0 / std::sqrt(3.0);
+  const double lid = mach * cs;
+  FluidParams p;
+  p.nx = p.ny = static_cast<int>(ref().value("cavity_size"));
+  p.tau = tau;
+  p.collision = op;
+  for (int s = 0; s < 4; ++s) p.boundaries[s].type = BoundaryType::BounceBack;
+  p.boundaries[lbdem::kYMax].velocity = {lid, 0.0};
+  Fluid fluid(p);
+  const long budget = step_budget(lid);
+  const long every = static_cast<long>(ref().value("check_interval"));
+  try {
+    for (long s = 1; s <= budget; ++s) {
+      fluid.step();
+      if (s % every == 0 || s == budget) fluid.check_health(s, 2.0 * mach);
+    }
+  } catch (const lbdem::NumericalError&) {
+    return false;
+  }
+  return true;
+}
+
+/// Largest stable Mach number: bisection in log Ma between a stable lower and an unstable upper
+/// bracket; returns the largest Ma found stable (0 if even the lower bracket is unstable).
+double largest_stable_mach(CollisionOperator op, double tau) {
+  double lo = ref().value("mach_low"), hi = ref().value("mach_high");
+  if (!stable(op, tau, lo)) return 0.0;
+  if (stable(op, tau, hi)) return hi;
+  const int iterations = static_cast<int>(ref().value("bisections"));
+  for (int k = 0; k < iterations; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    (stable(op, tau, mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(LbmStability, CompiledTableEqualsCsv) {
+  const auto cols = ref().csv_columns("stability_map.csv");
+  const auto map = lbdem::lbm::stability_map();
+  ASSERT_EQ(cols.size(), 3u);
+  ASSERT_EQ(cols[0].size(), map.size());
+  for (std::size_t k = 0; k < map.size(); ++k) {
+    EXPECT_EQ(cols[0][k], map[k].tau);
+    EXPECT_EQ(cols[1][k], map[k].max_mach_bgk);
+    EXPECT_EQ(cols[2][k], map[k].max_mach_trt);
+  }
+  // Interpolation and the out-of-range answer the checker relies on.
+  EXPECT_EQ(lbdem::lbm::max_stable_mach(CollisionOperator::BGK, map[0].tau), map[0].max_mach_bgk);
+  EXPECT_TRUE(std::isnan(lbdem::lbm::max_stable_mach(CollisionOperator::TRT, 0.5)));
+  EXPECT_TRUE(std::isnan(lbdem::lbm::max_stable_mach(CollisionOperator::TRT, map.back().tau + 1.0)));
+  const double mid_tau = 0.5 * (map[0].tau + map[1].tau);
+  EXPECT_NEAR(lbdem::lbm::max_stable_mach(CollisionOperator::TRT, mid_tau),
+              0.5 * (map[0].max_mach_trt + map[1].max_mach_trt), 1e-15);
+}
+
+/// A few points of the stored map: just below it the cavity is stable, just above unstable.
+TEST(LbmStability, FewPointsOfTheMap) {
+  Results& res = Results::of("lbm_stability");
+  const double margin = ref().value("spot_check_margin");
+  for (CollisionOperator op : {CollisionOperator::BGK, CollisionOperator::TRT}) {
+    for (double tau : {0.505, 0.55}) {
+      const double map_mach = lbdem::lbm::max_stable_mach(op, tau);
+      ASSERT_TRUE(std::isfinite(map_mach));
+      const std::string tag = std::string(op == CollisionOperator::BGK ? "BGK" : "TRT") + " tau=" + std::to_string(tau).substr(0, 5);
+      const bool below = stable(op, tau, map_mach / margin);
+      const bool above = stable(op, tau, std::min(map_mach * margin, ref().value("mach_high")));
+      EXPECT_TRUE(res.check(ref(), "stable at map Mach / margin, " + tag, below ? 1.0 : 0.0, "stable_below"));
+      if (map_mach < ref().value("mach_high"))
+        EXPECT_TRUE(res.check(ref(), "unstable at map Mach × margin, " + tag, above ? 1.0 : 0.0, "unstable_above"));
+      res.inform("map: largest stable Mach, " + tag, map_mach);
+    }
+  }
+}
+
+TEST(LbmStability, FullMap) {
+  Results& res = Results::of("lbm_stability");
+  const auto stored = ref().csv_columns("stability_map.csv");
+  std::vector<double> taus, bgk, trt;
+  std::ostringstream csv;
+  csv << "# tau, max stable lid Mach BGK, max stable lid Mach TRT (Lambda = 3/16)\n"
+      << "# measured by verification/lbm_stability (LbmStability.FullMap); criterion in meta.json\n"
+      << "tau,max_mach_bgk,max_mach_trt\n";
+  csv.precision(6);
+  for (std::size_t k = 0; k < stored[0].size(); ++k) {
+    const double tau = stored[0][k];
+    const double m_bgk = largest_stable_mach(CollisionOperator::BGK, tau);
+    const double m_trt = largest_stable_mach(CollisionOperator::TRT, tau);
+    taus.push_back(tau);
+    bgk.push_back(m_bgk);
+    trt.push_back(m_trt);
+    csv << tau << "," << m_bgk << "," << m_trt << "\n";
+    const std::string tag = "tau=" + std::to_string(tau).substr(0, 5);
+    EXPECT_TRUE(res.check_against(ref(), "BGK largest stable Mach, " + tag, m_bgk, stored[1][k], "map_reproduced"));
+    EXPECT_TRUE(res.check_against(ref(), "TRT largest stable Mach, " + tag, m_trt, stored[2][k], "map_reproduced"));
+  }
+  res.series("stability_map", {"tau", "max_mach_bgk", "max_mach_trt"}, {taus, bgk, trt});
+  std::ofstream(Results::results_dir() + "/lbm_stability/stability_map_measured.csv") << csv.str();
+}
+
+}  // namespace

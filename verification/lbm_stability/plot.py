@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""Stability map: largest stable lid Mach number against τ, BGK and TRT, the measured run (if
+the slow study ran) and the stored map compiled into the library.
+Usage: plot.py <results_dir> <out_dir>"""
+import csv
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def main():
+    results, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    stored = os.path.join(ROOT, "reference-data", "lbm_stability", "stability_map.csv")
+    if os.path.exists(stored):
+        s = read(stored)
+        ax.plot(s["tau"], s["max_mach_bgk"], "o-", color="C0", label="BGK (stored map)")
+        ax.plot(s["tau"], s["max_mach_trt"], "s-", color="C1", label="TRT Λ = 3/16 (stored map)")
+    p = os.path.join(results, "lbm_stability", "stability_map.csv")
+    if os.path.exists(p):
+        s = read(p)
+        ax.plot(s["tau"], s["max_mach_bgk"], "x", color="C0", ms=8, label="BGK (this run)")
+        ax.plot(s["tau"], s["max_mach_trt"], "+", color="C1", ms=8, label="TRT (this run)")
+    ax.axhline(0.1, color="r", ls=":", lw=0.8, label="SPEC.md §2 Mach limit 0.1")
+    ax.set_xscale("log")
+    ax.set_xlabel("τ (log scale of τ)")
+    ax.set_ylabel("largest stable lid Mach number")
+    ax.set_title("lid-driven cavity 32², stability map")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "lbm_stability_map.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
