@@ -44,6 +44,59 @@ def case_folder(case):
     return None
 
 
+def pareto_section(results, out):
+    """Accuracy against cost (SPEC.md §5): every case may write <case>/pareto.csv with columns
+    label,error,wall_time_s (error relative, wall time per run). One table and one plot per case,
+    the Pareto-optimal configurations marked."""
+    import csv
+    files = sorted(glob.glob(os.path.join(results, "*", "pareto.csv")))
+    if not files:
+        return []
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sec = ["## Accuracy against cost", "",
+           "Error against wall time for each configuration a case ran; * marks the Pareto front "
+           "(no other configuration is both faster and more accurate).", ""]
+    os.makedirs(os.path.join(out, "img", "pareto"), exist_ok=True)
+    for path in files:
+        case = os.path.basename(os.path.dirname(path))
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f)]
+        pts = []
+        for r in rows:
+            try:
+                pts.append((r["label"], float(r["error"]), float(r["wall_time_s"])))
+            except (KeyError, ValueError):
+                continue
+        if not pts:
+            continue
+        front = set()
+        for i, (_, e, t) in enumerate(pts):
+            if not any((e2 <= e and t2 <= t) and (e2 < e or t2 < t) for j, (_, e2, t2) in enumerate(pts) if j != i):
+                front.add(i)
+        sec += [f"### {case}", "", "| configuration | error | wall time [s] | Pareto |", "|---|---|---|---|"]
+        for i, (label, e, t) in sorted(enumerate(pts), key=lambda x: x[1][2]):
+            sec.append(f"| {label} | {fmt(e)} | {fmt(t)} | {'*' if i in front else ''} |")
+        fig, ax = plt.subplots(figsize=(5.5, 3.8))
+        ax.loglog([p[2] for p in pts], [max(p[1], 1e-17) for p in pts], "o", alpha=0.6)
+        fr = sorted([pts[i] for i in front], key=lambda p: p[2])
+        ax.loglog([p[2] for p in fr], [max(p[1], 1e-17) for p in fr], "r-", label="Pareto front")
+        for label, e, t in fr:
+            ax.annotate(label, (t, max(e, 1e-17)), fontsize=6)
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel("error")
+        ax.set_title(case)
+        ax.legend(fontsize=7)
+        ax.grid(True, which="both", alpha=0.3)
+        fig.tight_layout()
+        png = os.path.join(out, "img", "pareto", f"{case}.png")
+        fig.savefig(png, dpi=120)
+        plt.close(fig)
+        sec += ["", f"![{case}]({os.path.relpath(png, out)})", ""]
+    return sec
+
+
 def git_sha():
     try:
         return subprocess.check_output(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], text=True).strip()
@@ -105,6 +158,7 @@ def main():
             sec.append("")
         sections += sec
     lines.append(f"- {passed} of {total} checked figures pass in {len(files)} cases")
+    pareto = pareto_section(args.results, args.out)
     if plot_failures:
         lines.append(f"- plots failed for: {', '.join(plot_failures)}")
     if args.ctest_log and os.path.exists(args.ctest_log):
@@ -112,6 +166,7 @@ def main():
             tail = [l for l in f.read().splitlines() if "tests passed" in l or "Total Test time" in l]
         lines += [f"- ctest: {l.strip()}" for l in tail]
     lines.append("")
+    lines += pareto
     lines += sections
     with open(os.path.join(args.out, "REPORT.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -1,12 +1,218 @@
+// `lbdem run`: the time loop with outputs. Data go to files in the output folder; progress goes
+// to stderr only when it is a terminal.
 #include "lbdem/sim/run.hpp"
 
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
 #include "lbdem/core/error.hpp"
+#include "lbdem/io/output.hpp"
+#include "lbdem/sim/simulation.hpp"
 
 namespace lbdem {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// VTK snapshots of the current state, each kind with its own PVD index.
+class VtkWriter {
+ public:
+  VtkWriter(const std::string& dir, const Scene& scene, bool enabled)
+      : dir_(dir), scene_(scene), enabled_(enabled),
+        fluid_pvd_(dir + "/fluid.pvd"), particles_pvd_(dir + "/particles.pvd"), bonds_pvd_(dir + "/bonds.pvd") {}
+
+  void write(const Simulation& sim, const std::string& tag) {
+    if (!enabled_) return;
+    char name[64];
+    std::snprintf(name, sizeof name, "%s%08lld", tag.c_str(), static_cast<long long>(sim.steps()));
+    if (sim.has_fluid() && scene_.output.write_fluid) {
+      const auto& f = *sim.fluid();
+      const auto& u = *sim.derived().units;
+      std::vector<double> rho, ux, uy;
+      f.fields(rho, ux, uy);
+      io::LatticeField density{"density_kg_m3", 1, {}}, pressure{"pressure_gauge_Pa", 1, {}},
+          velocity{"velocity_m_s", 2, {}};
+      density.values.resize(rho.size());
+      pressure.values.resize(rho.size());
+      velocity.values.resize(2 * rho.size());
+      for (std::size_t i = 0; i < rho.size(); ++i) {
+        density.values[i] = float(u.density_to_si(rho[i]));
+        pressure.values[i] = float(u.pressure_to_si((rho[i] - 1.0) / 3.0));  // eq. (8), gauge
+        velocity.values[2 * i] = float(u.velocity_to_si(ux[i]));
+        velocity.values[2 * i + 1] = float(u.velocity_to_si(uy[i]));
+      }
+      const std::string file = std::string("fluid_") + name + ".vti";
+      io::write_vti(dir_ + "/" + file, f.nx(), f.ny(), u.dx(), {density, pressure, velocity});
+      fluid_pvd_.add(sim.time(), file);
+    }
+    if (sim.has_dem() && scene_.output.write_particles) {
+      const auto& d = *sim.dem();
+      const auto& p = d.particles();
+      std::vector<double> xy(2 * p.size());
+      io::PointField radius{"radius_m", 1, p.radius}, vel{"velocity_m_s", 2, {}}, omega{"angular_velocity", 1, p.omega},
+          force{"force_N", 2, {}}, breaks{"broken_bonds", 1, {}};
+      vel.values.resize(2 * p.size());
+      force.values.resize(2 * p.size());
+      breaks.values.assign(p.size(), 0.0);
+      const auto& bpp = d.breaks_per_particle();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        xy[2 * i] = p.x[i];
+        xy[2 * i + 1] = p.y[i];
+        vel.values[2 * i] = p.vx[i];
+        vel.values[2 * i + 1] = p.vy[i];
+        force.values[2 * i] = p.fx[i];
+        force.values[2 * i + 1] = p.fy[i];
+        if (i < bpp.size()) breaks.values[i] = bpp[i];
+      }
+      const std::string file = std::string("particles_") + name + ".vtp";
+      io::write_vtp_points(dir_ + "/" + file, xy, {radius, vel, omega, force, breaks});
+      particles_pvd_.add(sim.time(), file);
+      if (scene_.bonds && scene_.output.write_bonds) {
+        std::vector<std::pair<int, int>> lines;
+        io::PointField bonded{"bonded", 1, {}}, normal_force{"normal_force_N", 1, {}};
+        d.for_each_contact([&](const dem::ContactView& c) {
+          lines.emplace_back(c.i, c.j);
+          bonded.values.push_back(c.state->bonded ? 1.0 : 0.0);
+          normal_force.values.push_back(c.normal_force);
+        });
+        const std::string bfile = std::string("bonds_") + name + ".vtp";
+        io::write_vtp_lines(dir_ + "/" + bfile, xy, lines, {bonded, normal_force});
+        bonds_pvd_.add(sim.time(), bfile);
+      }
+    }
+  }
+
+ private:
+  std::string dir_;
+  const Scene& scene_;
+  bool enabled_;
+  io::PvdIndex fluid_pvd_, particles_pvd_, bonds_pvd_;
+};
+
+std::string format_duration(double s) {
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
+  else if (s >= 60) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
+  else std::snprintf(buf, sizeof buf, "%.1fs", s);
+  return buf;
+}
+
+nlohmann::json timers_json(const Timers& t) {
+  return {{"fluid_s", t.fluid}, {"mapping_s", t.mapping}, {"hydrodynamics_s", t.hydrodynamics},
+          {"dem_s", t.dem}, {"loading_s", t.loading}, {"monitors_s", t.monitors}, {"output_s", t.output}};
+}
+
+}  // namespace
 
 int run_scene(const Scene& scene, const RunOptions& options) {
-  (void)options;
-  throw SceneError("/", "lbdem run is not available yet for scene \"" + scene.name + "\"");
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  const std::string dir = options.output_dir.empty() ? "out/" + scene.name : options.output_dir;
+  Simulation sim(scene);  // validates and refuses unstable scenes before anything is written
+  fs::create_directories(dir);
+  nlohmann::json resolved = resolved_scene_json(scene);
+  io::write_json_atomically(dir + "/scene.resolved.json", resolved);
+
+  auto first = sim.monitor_row();
+  io::CsvSeries monitors(dir + "/monitors.csv", first.names);
+  monitors.row(first.values);
+  VtkWriter vtk(dir, scene, !options.no_vtk);
+  vtk.write(sim, "");
+
+  const bool progress = !options.no_progress && ::isatty(STDERR_FILENO);
+  const auto t0 = Clock::now();
+  auto last_progress = t0;
+  double next_monitor = scene.output.monitor_interval;
+  double next_vtk = scene.output.vtk_interval > 0 ? scene.output.vtk_interval : INFINITY;
+  const std::int64_t expected = sim.expected_steps();
+  const double nodes = sim.has_fluid() ? double(sim.fluid()->fluid_node_count()) : 0.0;
+  std::string status = "finished";
+  std::string failure;
+  int code = kExitOk;
+  try {
+    while (!sim.finished()) {
+      sim.step();
+      const double eps = 0.5 * sim.dt();
+      if (sim.time() >= next_monitor - eps) {
+        monitors.row(sim.monitor_row().values);
+        next_monitor += scene.output.monitor_interval;
+        if (scene.output.monitor_interval <= 0) next_monitor = sim.time();
+      }
+      if (sim.time() >= next_vtk - eps) {
+        vtk.write(sim, "");
+        next_vtk += scene.output.vtk_interval;
+      }
+      if (progress) {
+        auto now = Clock::now();
+        if (std::chrono::duration<double>(now - last_progress).count() >= scene.output.progress_interval) {
+          last_progress = now;
+          const double wall = std::chrono::duration<double>(now - t0).count();
+          const double mlups = nodes * double(sim.steps()) / wall / 1e6;
+          std::string eta = expected > 0 ? format_duration(wall * double(expected - sim.steps()) / double(sim.steps()))
+                                         : std::string("?");
+          const std::string rate = nodes > 0 ? "  " + std::to_string(int(mlups)) + " MLUPS" : std::string();
+          const std::string stage = scene.loading.empty() ? std::string() : "  stage " + sim.stage_name();
+          std::fprintf(stderr, "\rstep %lld  t = %.6g s%s%s  ETA %s   ", static_cast<long long>(sim.steps()), sim.time(),
+                       rate.c_str(), stage.c_str(), eta.c_str());
+          std::fflush(stderr);
+        }
+      }
+    }
+  } catch (const NumericalError& e) {
+    status = "numerical_failure";
+    failure = e.what();
+    code = kExitNumerical;
+  }
+  if (progress) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  // The final state (or, on failure, the state at which it was detected) as the last snapshot;
+  // every earlier snapshot and monitor row is whole.
+  vtk.write(sim, code == kExitOk ? "" : "failure_");
+  if (code == kExitOk) monitors.row(sim.monitor_row().values);
+
+  nlohmann::json summary;
+  summary["scene"] = scene.name;
+  summary["status"] = status;
+  if (!failure.empty()) summary["failure"] = failure;
+  summary["steps"] = sim.steps();
+  summary["simulated_time_s"] = sim.time();
+  summary["wall_time_s"] = wall;
+  summary["threads"] = omp_get_max_threads();
+  summary["timers"] = timers_json(sim.timers());
+  if (sim.has_fluid()) {
+    summary["fluid"] = {{"nx", sim.fluid()->nx()}, {"ny", sim.fluid()->ny()},
+                        {"fluid_nodes", sim.fluid()->fluid_node_count()},
+                        {"mlups", nodes * double(sim.steps()) / std::max(sim.timers().fluid, 1e-12) / 1e6},
+                        {"dx_m", sim.derived().units->dx()}, {"dt_s", sim.derived().units->dt()},
+                        {"tau", sim.derived().tau}};
+  }
+  if (sim.has_dem()) {
+    auto b = sim.dem()->breaks();
+    summary["dem"] = {{"particles", sim.dem()->size()}, {"dt_s", sim.dem()->dt()},
+                      {"substeps", sim.derived().dem_substeps},
+                      {"particle_steps_per_s", double(sim.dem()->size()) * double(sim.dem()->step_count()) /
+                                                    std::max(sim.timers().dem, 1e-12)},
+                      {"inertial_number", sim.derived().inertial_number}};
+    if (scene.bonds)
+      summary["bonds"] = {{"remaining", sim.dem()->bond_count()}, {"breaks_total", b.total},
+                          {"breaks_tension", b.tension}, {"breaks_shear", b.shear}};
+  }
+  auto last = sim.monitor_row();
+  nlohmann::json final_monitors;
+  for (std::size_t i = 0; i < last.names.size(); ++i)
+    final_monitors[last.names[i]] = std::isfinite(last.values[i]) ? nlohmann::json(last.values[i]) : nlohmann::json();
+  summary["final"] = final_monitors;
+  io::write_json_atomically(dir + "/summary.json", summary);
+  if (code != kExitOk) {
+    std::cerr << "lbdem: " << failure << " (last good state: " << dir << ")\n";
+  }
+  return code;
 }
 
 }  // namespace lbdem

@@ -1,0 +1,110 @@
+#pragma once
+// lbdem::Simulation — one scene's time loop. It owns only what the scene needs: a fluid lattice
+// if the scene has "fluid", a DEM system if it has "solids" (with the bond pass only when the
+// scene has "bonds"), and the loading programme.
+//
+// One step reads top to bottom (paper Fig. 1, SPEC.md §1.4):
+//   fluid()         LBM stream–collide (lattice units)
+//   mapping()       particles → solid nodes                    [coupling scheme: later issue]
+//   hydrodynamics() momentum exchange → external DEM forces    [coupling scheme: later issue]
+//   dem()           n DEM sub-steps with the hydrodynamic force held fixed
+//   loading()       stage end conditions, bond installation, wall motions
+//   monitors()      CSV row at the monitor interval, health checks
+// Each phase has its own timer (Timers) so that the summary breaks the cost down.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lbdem/dem/dem_system.hpp"
+#include "lbdem/lattice/fluid.hpp"
+#include "lbdem/scene/derived.hpp"
+#include "lbdem/scene/scene.hpp"
+
+namespace lbdem {
+
+/// Accumulated wall time per phase [s].
+struct Timers {
+  double fluid = 0, mapping = 0, hydrodynamics = 0, dem = 0, loading = 0, monitors = 0, output = 0;
+};
+
+/// One row of the monitor time series (SI). Fields that a scene does not have stay NaN.
+struct MonitorRow {
+  std::vector<std::string> names;
+  std::vector<double> values;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+
+  /// Advances one step: one LBM step (with its DEM sub-steps) in a fluid scene, one DEM step in
+  /// a DEM-only scene. Throws NumericalError when the state leaves its validity domain.
+  void step();
+  /// True when a stop condition of the scene holds.
+  bool finished() const;
+
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  double dt() const { return dt_; }
+  const Timers& timers() const { return timers_; }
+  const DerivedParameters& derived() const { return derived_; }
+  const Scene& scene() const { return scene_; }
+
+  bool has_fluid() const { return fluid_ != nullptr; }
+  bool has_dem() const { return dem_ != nullptr; }
+  lbm::Fluid* fluid() { return fluid_.get(); }
+  const lbm::Fluid* fluid() const { return fluid_.get(); }
+  dem::DemSystem* dem() { return dem_.get(); }
+  const dem::DemSystem* dem() const { return dem_.get(); }
+
+  /// Current loading stage index (size() of the programme when it has ended).
+  std::size_t stage() const { return stage_; }
+  std::string stage_name() const;
+  /// Axial strain ε_yy = (H_ref − H)/H_ref between the y-normal walls, H_ref at the start of
+  /// the first stage that drives a y-normal wall by velocity (0 before). Volumetric likewise.
+  double axial_strain() const;
+  double volumetric_strain() const;
+  /// Mean compressive stress of the walls whose normal is along x (σxx) or y (σyy) [Pa].
+  double wall_stress_xx() const;
+  double wall_stress_yy() const;
+
+  MonitorRow monitor_row() const;
+  /// Expected total steps when the stop is by time or steps (for the ETA), else 0.
+  std::int64_t expected_steps() const;
+
+ private:
+  void fluid_phase();
+  void dem_phase();
+  void loading_phase();
+  void begin_stage(std::size_t k);
+  void end_stage();
+  void update_reference_geometry();
+  void health_phase();
+
+  Scene scene_;
+  DerivedParameters derived_;
+  std::unique_ptr<lbm::Fluid> fluid_;
+  std::unique_ptr<dem::DemSystem> dem_;
+  double dt_ = 0;  // [s] one Simulation step
+  double time_ = 0;
+  std::int64_t steps_ = 0;
+  Timers timers_;
+
+  // loading programme
+  std::size_t stage_ = 0;
+  double stage_start_ = 0;
+  double settled_since_ = -1;
+  bool loading_over_ = false;
+  std::optional<double> reference_height_, reference_width_;
+  std::vector<int> x_walls_, y_walls_;  // walls by normal direction
+
+  // fluid steady-state stop
+  double last_max_speed_ = -1;
+  double last_relative_change_ = INFINITY;
+  int fluid_check_interval_ = 50;
+};
+
+}  // namespace lbdem

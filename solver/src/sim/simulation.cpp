@@ -1,0 +1,277 @@
+#include "lbdem/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "lbdem/core/error.hpp"
+
+namespace lbdem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Runs `fn` and adds its wall time to `acc`.
+template <class Fn>
+void timed(double& acc, Fn&& fn) {
+  auto t0 = Clock::now();
+  fn();
+  acc += seconds_since(t0);
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene) : scene_(scene), derived_(derive(scene)) {
+  check_stability(scene_, derived_);
+  if (scene_.fluid && scene_.solids && (!scene_.solids->particles.empty() || !scene_.solids->walls.empty()))
+    // The coupling schemes (SPEC.md §1.4) are a capability of their own; until they land a
+    // coupled scene is refused rather than run uncoupled.
+    throw SceneError("/coupling", "fluid-solid coupling is not available in this build of lbdem; a scene may "
+                                  "have \"fluid\" or \"solids\" but not both yet (lbdem check still derives its "
+                                  "parameters)");
+  if (scene_.fluid) {
+    fluid_ = std::make_unique<lbm::Fluid>(
+        lbm::fluid_params_from_scene(*scene_.fluid, *derived_.units, derived_.nx, derived_.ny));
+    dt_ = derived_.units->dt();
+    // A full health pass costs about one step: check every 50 steps (the blow-up is caught
+    // within 50 steps, SPEC.md §6).
+    fluid_check_interval_ = 50;
+  }
+  if (scene_.solids) {
+    dem_ = std::make_unique<dem::DemSystem>(dem::make_dem(*scene_.solids, scene_.domain));
+    dem_->set_dt(derived_.dem_dt);
+    if (!fluid_) dt_ = derived_.dem_dt;
+    for (std::size_t w = 0; w < dem_->wall_count(); ++w) {
+      const auto& n = dem_->wall(w).normal;
+      if (std::abs(n[1]) > 0.99) y_walls_.push_back(int(w));
+      if (std::abs(n[0]) > 0.99) x_walls_.push_back(int(w));
+    }
+    if (scene_.bonds) {
+      dem_->set_bond_strength({scene_.bonds->normal_strength, scene_.bonds->shear_strength});
+      if (scene_.bonds->install == BondScene::Install::AtStart) dem_->install_bonds(scene_.bonds->gap_tolerance);
+    }
+  }
+  if (!scene_.loading.empty()) begin_stage(0);
+  else loading_over_ = true;
+}
+
+std::string Simulation::stage_name() const {
+  return stage_ < scene_.loading.size() ? scene_.loading[stage_].name : std::string("done");
+}
+
+void Simulation::step() {
+  timed(timers_.fluid, [&] { fluid_phase(); });
+  timed(timers_.dem, [&] { dem_phase(); });
+  ++steps_;
+  time_ = double(steps_) * dt_;
+  timed(timers_.loading, [&] { loading_phase(); });
+  timed(timers_.monitors, [&] { health_phase(); });
+}
+
+void Simulation::fluid_phase() {
+  if (fluid_) fluid_->step();
+}
+
+void Simulation::dem_phase() {
+  if (!dem_) return;
+  // DEM sub-steps per LBM step (SPEC.md §1.4); one DEM step per Simulation step without fluid.
+  const int substeps = fluid_ ? derived_.dem_substeps : 1;
+  for (int s = 0; s < substeps; ++s) dem_->step();
+}
+
+void Simulation::health_phase() {
+  if (fluid_ && (steps_ % fluid_check_interval_ == 0)) {
+    // Runtime bound: twice the scene's Mach limit (the scene was admitted with the expected
+    // Mach below the limit; a flow that doubles it has left the validity domain).
+    fluid_->check_health(steps_, 2.0 * scene_.fluid->mach_limit);
+    if (scene_.stop.steady_velocity_tolerance) {
+      const double u = fluid_->max_speed();
+      if (last_max_speed_ > 0)
+        last_relative_change_ = std::abs(u - last_max_speed_) / (u * fluid_check_interval_);
+      last_max_speed_ = u;
+    }
+  }
+}
+
+void Simulation::begin_stage(std::size_t k) {
+  stage_ = k;
+  stage_start_ = time_;
+  settled_since_ = -1;
+  const auto& st = scene_.loading[k];
+  for (const auto& [name, motion] : st.walls) {
+    int w = dem_ ? dem_->wall_index(name) : -1;
+    if (w < 0) throw SceneError("/loading/" + std::to_string(k) + "/walls/" + name, "no such wall");
+    dem_->set_wall_motion(std::size_t(w), motion);
+  }
+  update_reference_geometry();
+}
+
+void Simulation::update_reference_geometry() {
+  if (reference_height_ || !dem_ || stage_ >= scene_.loading.size()) return;
+  // The strain reference is the geometry at the start of the first stage that drives a
+  // y-normal wall by velocity (after consolidation).
+  bool drives = false;
+  for (int w : y_walls_) drives |= dem_->wall(std::size_t(w)).motion.type == WallMotion::Type::Velocity;
+  if (!drives) return;
+  auto extent = [&](const std::vector<int>& walls, int axis) -> std::optional<double> {
+    if (walls.size() < 2) return std::nullopt;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int w : walls) {
+      lo = std::min(lo, dem_->wall(std::size_t(w)).point[axis]);
+      hi = std::max(hi, dem_->wall(std::size_t(w)).point[axis]);
+    }
+    return hi - lo;
+  };
+  reference_height_ = extent(y_walls_, 1);
+  reference_width_ = extent(x_walls_, 0);
+}
+
+double Simulation::axial_strain() const {
+  if (!reference_height_ || y_walls_.size() < 2) return 0.0;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int w : y_walls_) {
+    lo = std::min(lo, dem_->wall(std::size_t(w)).point[1]);
+    hi = std::max(hi, dem_->wall(std::size_t(w)).point[1]);
+  }
+  return (*reference_height_ - (hi - lo)) / *reference_height_;
+}
+
+double Simulation::volumetric_strain() const {
+  if (!reference_height_ || !reference_width_ || x_walls_.size() < 2) return 0.0;
+  double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
+  for (int w : x_walls_) {
+    xl = std::min(xl, dem_->wall(std::size_t(w)).point[0]);
+    xh = std::max(xh, dem_->wall(std::size_t(w)).point[0]);
+  }
+  for (int w : y_walls_) {
+    yl = std::min(yl, dem_->wall(std::size_t(w)).point[1]);
+    yh = std::max(yh, dem_->wall(std::size_t(w)).point[1]);
+  }
+  const double a0 = *reference_height_ * *reference_width_;
+  return (a0 - (xh - xl) * (yh - yl)) / a0;
+}
+
+double Simulation::wall_stress_xx() const {
+  if (!dem_ || x_walls_.empty()) return kNaN;
+  double s = 0;
+  for (int w : x_walls_) s += dem_->wall(std::size_t(w)).stress;
+  return s / double(x_walls_.size());
+}
+
+double Simulation::wall_stress_yy() const {
+  if (!dem_ || y_walls_.empty()) return kNaN;
+  double s = 0;
+  for (int w : y_walls_) s += dem_->wall(std::size_t(w)).stress;
+  return s / double(y_walls_.size());
+}
+
+void Simulation::loading_phase() {
+  if (loading_over_ || !dem_) return;
+  const auto& st = scene_.loading[stage_];
+  const double elapsed = time_ - stage_start_;
+  bool done = false;
+  if (st.duration && elapsed >= *st.duration - 0.5 * dt_) done = true;
+  if (st.axial_strain && std::abs(axial_strain()) >= *st.axial_strain) done = true;
+  if (st.stress_tolerance) {
+    bool within = true;
+    int servos = 0;
+    for (std::size_t w = 0; w < dem_->wall_count(); ++w) {
+      const auto& wall = dem_->wall(w);
+      if (wall.motion.type != WallMotion::Type::Servo) continue;
+      ++servos;
+      within &= std::abs(wall.stress - wall.motion.target_stress) <= *st.stress_tolerance * wall.motion.target_stress;
+    }
+    if (servos > 0 && within) {
+      if (settled_since_ < 0) settled_since_ = time_;
+      if (time_ - settled_since_ >= st.settle_time) done = true;
+    } else {
+      settled_since_ = -1;
+    }
+  }
+  if (!done && st.max_duration > 0 && elapsed > st.max_duration)
+    throw NumericalError(steps_, "loading stage \"" + st.name + "\"",
+                         "end condition not reached within max_duration = " + std::to_string(st.max_duration) + " s");
+  if (done) end_stage();
+}
+
+void Simulation::end_stage() {
+  const auto& st = scene_.loading[stage_];
+  if (scene_.bonds && scene_.bonds->install == BondScene::Install::AfterStage && scene_.bonds->after_stage == st.name)
+    dem_->install_bonds(scene_.bonds->gap_tolerance);
+  if (stage_ + 1 < scene_.loading.size()) {
+    begin_stage(stage_ + 1);
+  } else {
+    stage_ = scene_.loading.size();
+    loading_over_ = true;
+  }
+}
+
+bool Simulation::finished() const {
+  const auto& s = scene_.stop;
+  if (s.steps && steps_ >= *s.steps) return true;
+  if (s.time && time_ >= *s.time - 0.5 * dt_) return true;
+  if (s.axial_strain && std::abs(axial_strain()) >= *s.axial_strain) return true;
+  if (s.end_of_loading && loading_over_) return true;
+  if (s.steady_velocity_tolerance && last_relative_change_ < *s.steady_velocity_tolerance) return true;
+  return false;
+}
+
+std::int64_t Simulation::expected_steps() const {
+  std::int64_t n = 0;
+  if (scene_.stop.steps) n = *scene_.stop.steps;
+  if (scene_.stop.time) {
+    auto t = std::int64_t(std::llround(*scene_.stop.time / dt_));
+    n = n ? std::min(n, t) : t;
+  }
+  return n;
+}
+
+MonitorRow Simulation::monitor_row() const {
+  MonitorRow r;
+  auto add = [&](const std::string& name, double v) {
+    r.names.push_back(name);
+    r.values.push_back(v);
+  };
+  add("time_s", time_);
+  add("step", double(steps_));
+  add("stage", double(stage_));
+  if (fluid_) {
+    const auto& u = *derived_.units;
+    add("fluid_mass_lattice", fluid_->total_mass());
+    auto j = fluid_->total_momentum();
+    add("fluid_momentum_x_lattice", j[0]);
+    add("fluid_momentum_y_lattice", j[1]);
+    add("fluid_max_speed_m_s", u.velocity_to_si(fluid_->max_speed()));
+    add("fluid_max_mach", fluid_->max_mach());
+  }
+  if (dem_) {
+    auto m = dem_->monitors();
+    add("kinetic_translational_J", m.translational_kinetic);
+    add("kinetic_rotational_J", m.rotational_kinetic);
+    add("elastic_J", m.elastic);
+    add("dissipated_J", m.dissipated);
+    add("contacts", m.contacts);
+    add("wall_contacts", m.wall_contacts);
+    auto b = dem_->breaks();
+    if (scene_.bonds) {
+      add("bonds", m.bonds);
+      add("breaks_total", double(b.total));
+      add("breaks_tension", double(b.tension));
+      add("breaks_shear", double(b.shear));
+    }
+    if (!y_walls_.empty() || !x_walls_.empty()) {
+      add("axial_strain", axial_strain());
+      add("volumetric_strain", volumetric_strain());
+      const double sxx = wall_stress_xx(), syy = wall_stress_yy();
+      add("sigma_xx_Pa", sxx);
+      add("sigma_yy_Pa", syy);
+      add("q_Pa", syy - sxx);
+      for (std::size_t w = 0; w < dem_->wall_count(); ++w) add("stress_" + dem_->wall(w).name + "_Pa", dem_->wall(w).stress);
+    }
+  }
+  return r;
+}
+
+}  // namespace lbdem
