@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/lattice/stability_map.hpp"
 
 namespace lbdem {
 namespace {
@@ -149,6 +150,17 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
       throw SceneError(tau_path, m.str());
     }
     if (d.nx < 3 || d.ny < 3) throw SceneError("/fluid/dx", "the lattice has fewer than 3 cells across");
+    // The measured stability map (verification/lbm_stability): the largest lid Mach number a
+    // lid-driven cavity survives at this τ. Outside its τ range the map says nothing (note).
+    const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
+    if (std::isfinite(map_mach) && d.mach > map_mach) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "expected Mach number " << d.mach << " is outside the measured stability map: at tau = " << d.tau
+        << " the largest stable Mach number measured for this collision operator is " << map_mach
+        << " (reference-data/lbm_stability)";
+      throw SceneError(tau_path, m.str());
+    }
     if (d.mach > sc.fluid->mach_limit) {
       std::ostringstream m;
       m.precision(3);
@@ -224,6 +236,8 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     row("expected max velocity", num(d.expected_max_velocity), "m/s");
     row("expected Mach number", num(d.mach), "(limit " + num(sc.fluid->mach_limit) + ")");
     row("body force (lattice)", num(d.body_acceleration_lattice[0]) + ", " + num(d.body_acceleration_lattice[1]));
+    const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
+    row("stability map: max stable Mach", std::isfinite(map_mach) ? num(map_mach) : std::string("tau outside the map"));
     if (d.grain_diameter_cells > 0) row("grain diameter", num(d.grain_diameter_cells), "lattice units");
   }
   if (sc.solids) {
