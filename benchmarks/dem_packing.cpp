@@ -75,13 +75,15 @@ void BM_DemHexPacking(benchmark::State& state) {
   const double n = static_cast<double>(dem.size());
   dem.run(100);  // warm-up: first list, caches
   const auto rebuilds0 = dem.neighbour_rebuilds();
-  for (auto _ : state) dem.step();
+  // Steps in blocks, as the coupled loop runs its DEM sub-steps (run() fuses consecutive steps).
+  constexpr int kStepsPerIteration = 10;
+  for (auto _ : state) dem.run(kStepsPerIteration);
   state.counters["particles"] = n;
   state.counters["threads"] = threads;
   state.counters["particle_steps_per_s"] =
-      benchmark::Counter(n * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+      benchmark::Counter(n * kStepsPerIteration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["ns_per_particle_step"] = benchmark::Counter(
-      n * static_cast<double>(state.iterations()) * 1e-9,
+      n * kStepsPerIteration * static_cast<double>(state.iterations()) * 1e-9,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["contacts_per_disc"] = 2.0 * dem.monitors().contacts / n;
   state.counters["list_rebuilds"] = static_cast<double>(dem.neighbour_rebuilds() - rebuilds0);

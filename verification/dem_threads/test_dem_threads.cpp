@@ -155,6 +155,29 @@ TEST(Determinism, LinkedCellsEqualAllPairsSearch) {
                         static_cast<double>(bitwise_differences(cells, all_pairs)), "bitwise"));
 }
 
+// run(k) fuses the final kick of a step with the drift of the next: it must be bitwise the
+// same as k calls of step().
+TEST(Determinism, RunEqualsRepeatedStep) {
+  const Reference ref("dem_threads");
+  auto& res = Results::of("dem_threads");
+  omp_set_num_threads(2);
+  auto fused = agitated_box(false), stepped = agitated_box(false);
+  for (int block = 0; block < 10; ++block) {
+    fused.run(37);
+    for (int s = 0; s < 37; ++s) stepped.step();
+  }
+  std::int64_t diff = 0;
+  const auto& a = fused.particles();
+  const auto& b = stepped.particles();
+  for (const auto member : {&lbdem::dem::ParticleArrays::x, &lbdem::dem::ParticleArrays::y, &lbdem::dem::ParticleArrays::vx,
+                            &lbdem::dem::ParticleArrays::vy, &lbdem::dem::ParticleArrays::omega,
+                            &lbdem::dem::ParticleArrays::theta, &lbdem::dem::ParticleArrays::fx})
+    for (std::size_t i = 0; i < a.size(); ++i) diff += std::memcmp(&(a.*member)[i], &(b.*member)[i], sizeof(double)) != 0;
+  diff += fused.neighbour_rebuilds() != stepped.neighbour_rebuilds();
+  EXPECT_TRUE(res.check(ref, "values differing bitwise, run(37) vs 37 × step()", static_cast<double>(diff), "bitwise"));
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 lbdem::SolidsScene two_discs(double speed) {
   lbdem::SolidsScene s;
   lbdem::Material grain;

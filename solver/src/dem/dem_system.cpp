@@ -119,7 +119,7 @@ void DemSystem::refresh() {
   vy_pred_ = p_.vy;
   omega_pred_ = p_.omega;
   build_neighbours();
-  compute_forces(/*kick=*/false);
+  compute_forces(ForcePass::SumOnly);
   check_health();
 }
 
@@ -144,15 +144,24 @@ const ContactLawParams& DemSystem::wall_params(int particle_species, int wall_sp
 
 // ------------------------------------------------------------------------------ time step
 
-void DemSystem::step() {
+void DemSystem::step() { run(1); }
+
+// Steps in a row fuse the final kick of one step with the first half kick and drift of the
+// next (one sweep and one thread barrier less per step; the arithmetic, and so every bit of the
+// result, is the same as step() after step()). Velocities are full-step values on return.
+void DemSystem::run(std::int64_t steps) {
+  if (steps <= 0) return;
   if (!(config_.dt > 0.0)) throw std::logic_error("DemSystem::step: δt not set");
   half_kick_and_drift();
-  move_walls();
-  if (neighbours_stale()) build_neighbours();
-  compute_forces(/*kick=*/true);
-  ++step_;
-  time_ += config_.dt;
-  report_health();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    const bool last = s + 1 == steps;
+    move_walls();
+    if (neighbours_stale()) build_neighbours();
+    compute_forces(last ? ForcePass::Kick : ForcePass::KickAndDrift);
+    ++step_;
+    time_ += config_.dt;
+    report_health();
+  }
 }
 
 // Velocity Verlet, first half: v½ = v + ½δt·a, x += δt·v½. The dashpots of this step see the
@@ -195,6 +204,7 @@ void DemSystem::half_kick_and_drift() {
   }
   max_displacement_ = std::sqrt(max_d2);
 }
+// (gather_forces<KickAndDrift> repeats this loop body with the same arithmetic.)
 
 // Walls move with the velocity chosen from the state at the start of the step. A servo wall
 // follows v = G (σ_target − σ_measured) along its inward normal with G = α A / (Σkn δt)
@@ -463,7 +473,7 @@ void DemSystem::build_neighbours() {
 // pass per particle that sums them with gravity and the external force and — during a step —
 // completes velocity Verlet: v = v½ + ½δt·F/m. Fusing the sum and the kick saves a sweep and a
 // thread barrier per step.
-void DemSystem::compute_forces(bool kick) {
+void DemSystem::compute_forces(ForcePass pass) {
   const bool clip = config_.clip_normal_tension;
   if (any_bond_) {
     clip ? pair_forces<true, true>() : pair_forces<false, true>();
@@ -471,7 +481,11 @@ void DemSystem::compute_forces(bool kick) {
     clip ? pair_forces<true, false>() : pair_forces<false, false>();
   }
   wall_forces();
-  kick ? gather_forces<true>() : gather_forces<false>();
+  switch (pass) {
+    case ForcePass::SumOnly: gather_forces<ForcePass::SumOnly>(); break;
+    case ForcePass::Kick: gather_forces<ForcePass::Kick>(); break;
+    case ForcePass::KickAndDrift: gather_forces<ForcePass::KickAndDrift>(); break;
+  }
   if (pending_breaks_ > 0) collect_breaks();
 }
 
@@ -579,10 +593,19 @@ void DemSystem::pair_forces() {
   }
 }
 
-template <bool kick>
+template <DemSystem::ForcePass pass>
 void DemSystem::gather_forces() {
   const std::int64_t n = static_cast<std::int64_t>(size());
-  const double half_dt = 0.5 * config_.dt;
+  const double dt = config_.dt, half_dt = 0.5 * config_.dt;
+  double* xw = p_.x.data();
+  double* yw = p_.y.data();
+  double* th = p_.theta.data();
+  double* vxp = vx_pred_.data();
+  double* vyp = vy_pred_.data();
+  double* wp = omega_pred_.data();
+  const double* xb = x_at_build_.data();
+  const double* yb = y_at_build_.data();
+  double max_d2 = 0.0;
   const double* wfx = wall_fx_.data();
   const double* wfy = wall_fy_.data();
   const double* wtq = wall_torque_.data();
@@ -609,7 +632,8 @@ void DemSystem::gather_forces() {
   double* fx = p_.fx.data();
   double* fy = p_.fy.data();
   double* tq = p_.torque.data();
-#pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : bad)
+#pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : bad) \
+    reduction(max : max_d2)
   for (std::int64_t i = 0; i < n; ++i) {
     double sx = efx[i] + m[i] * gx, sy = efy[i] + m[i] * gy, st = etq[i];
     for (std::int32_t k = begin[i]; k < begin[i + 1]; ++k) {
@@ -629,14 +653,29 @@ void DemSystem::gather_forces() {
     fx[i] = sx;
     fy[i] = sy;
     tq[i] = st;
-    if constexpr (kick) {
+    if constexpr (pass != ForcePass::SumOnly) {
       vx[i] += half_dt * sx * im[i];
       vy[i] += half_dt * sy * im[i];
       w[i] += half_dt * st * ii[i];
       if (!std::isfinite(x[i] + y[i] + vx[i] + vy[i] + w[i])) bad = std::min(bad, i);
     }
+    if constexpr (pass == ForcePass::KickAndDrift) {  // = half_kick_and_drift() of the next step
+      const double ax = sx * im[i], ay = sy * im[i], alpha = st * ii[i];
+      vx[i] += half_dt * ax;
+      vy[i] += half_dt * ay;
+      w[i] += half_dt * alpha;
+      xw[i] += dt * vx[i];
+      yw[i] += dt * vy[i];
+      th[i] += dt * w[i];
+      vxp[i] = vx[i] + half_dt * ax;
+      vyp[i] = vy[i] + half_dt * ay;
+      wp[i] = w[i] + half_dt * alpha;
+      const double dx = xw[i] - xb[i], dy = yw[i] - yb[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy);
+    }
   }
   bad_state_particle_ = bad < n ? bad : -1;
+  if constexpr (pass == ForcePass::KickAndDrift) max_displacement_ = std::sqrt(max_d2);
 }
 
 // Disc–wall contacts: the same contact law with the wall as a body of infinite mass moving

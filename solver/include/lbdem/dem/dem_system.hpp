@@ -120,9 +120,8 @@ class DemSystem {
 
   // ---- time stepping
   void step();
-  void run(std::int64_t steps) {
-    for (std::int64_t s = 0; s < steps; ++s) step();
-  }
+  /// `steps` steps; bitwise the same as calling step() that often, but faster (see .cpp).
+  void run(std::int64_t steps);
   double dt() const { return config_.dt; }
   /// Change δt (coupled scenes: LBM δt / substeps). Forces stay valid; positions unchanged.
   void set_dt(double dt);
@@ -172,10 +171,12 @@ class DemSystem {
   void move_walls();
   bool neighbours_stale() const;
   void build_neighbours();
-  void compute_forces(bool kick);
+  // What follows the contact forces in the per-particle sweep.
+  enum class ForcePass { SumOnly, Kick, KickAndDrift };
+  void compute_forces(ForcePass pass);
   template <bool clip, bool bonds>
   void pair_forces();
-  template <bool kick>
+  template <ForcePass pass>
   void gather_forces();
   void wall_forces();
   void check_health() const;   // full scan (after refresh)
