@@ -97,9 +97,11 @@ TEST(LbmKernels, FastEqualsReference) {
   long total_differing = 0;
   for (Scenario scenario : {Scenario::Cavity, Scenario::PressureChannel, Scenario::VelocityInlet})
     for (CollisionOperator op : {CollisionOperator::BGK, CollisionOperator::TRT})
-      for (Precision precision : {Precision::Double, Precision::Float})
+      for (int variant : {0, 1, 2})  // double, float (stochastic rounding), float (nearest)
         for (auto stores : {FluidParams::Stores::Cached, FluidParams::Stores::Streaming}) {
-          const FluidParams p = make(scenario, op, precision, stores, 203, 77);
+          const Precision precision = variant == 0 ? Precision::Double : Precision::Float;
+          FluidParams p = make(scenario, op, precision, stores, 203, 77);
+          p.float_rounding = variant == 2 ? FluidParams::FloatRounding::Nearest : FluidParams::FloatRounding::Stochastic;
           Fluid fast(p), plain(p);
           add_obstacle(fast);
           add_obstacle(plain);
@@ -114,7 +116,7 @@ TEST(LbmKernels, FastEqualsReference) {
                                                                                    ? "Zou-He pressure channel"
                                                                                    : "Zou-He velocity inlet") +
                                   ", " + (op == CollisionOperator::BGK ? "BGK" : "TRT") + ", " +
-                                  (precision == Precision::Double ? "double" : "float") + ", " +
+                                  (variant == 0 ? "double" : variant == 1 ? "float (stochastic rounding)" : "float (nearest)") + ", " +
                                   (stores == FluidParams::Stores::Cached ? "cached stores" : "non-temporal stores");
           EXPECT_TRUE(res.check(ref(), "max |fast − reference| after " + std::to_string(steps) + " steps, " + tag, worst,
                                 "fast_vs_reference"));
@@ -126,7 +128,8 @@ TEST(LbmKernels, FastEqualsReference) {
 TEST(LbmKernels, ThreadCountDoesNotChangeTheResult) {
   Results& res = Results::of("lbm_kernels");
   // Large enough to run the kernel in parallel (≥ 16384 fluid nodes).
-  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, Precision::Double, FluidParams::Stores::Auto, 256, 128);
+  for (Precision precision : {Precision::Double, Precision::Float}) {
+  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, precision, FluidParams::Stores::Auto, 256, 128);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     Fluid f(p);
@@ -138,8 +141,11 @@ TEST(LbmKernels, ThreadCountDoesNotChangeTheResult) {
   const Fluid two = run(2);
   omp_set_num_threads(2);
   const auto [worst, differing] = compare(one, two);
-  EXPECT_TRUE(res.check(ref(), "populations differing between 1 and 2 threads", double(differing), "threads"));
+  EXPECT_TRUE(res.check(ref(), std::string("populations differing between 1 and 2 threads, ") +
+                                   (precision == Precision::Double ? "double" : "float"),
+                        double(differing), "threads"));
   (void)worst;
+  }
 }
 
 TEST(LbmKernels, SolidNodesAreNotCollided) {

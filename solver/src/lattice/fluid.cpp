@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <variant>
 
 #include "lbdem/collision/collision.hpp"
@@ -142,11 +143,6 @@ struct Macro {
 template <class T>
 class Engine {
  public:
-#ifdef LBDEM_FLOAT_COMPUTE_DOUBLE
-  using Compute = double;
-#else
-  using Compute = T;
-#endif
   Engine(const FluidParams& p) : params_(p), a_(p.nx, p.ny), b_(p.nx, p.ny) {
     streaming_ = p.stores == FluidParams::Stores::Streaming ||
                  (p.stores == FluidParams::Stores::Auto && 2 * d2q9::Q * a_.size() * sizeof(T) > kStreamingStoreBytes);
@@ -177,21 +173,44 @@ class Engine {
     if (geo.dirty) geo.rebuild(params_);
     copy_periodic_halo(geo);
     bounce_back_links(geo, link_velocity, observer);
-    switch (params_.collision) {
-      case CollisionOperator::BGK:
-        stream_collide<Reference>(geo, BGK<Compute>(params_.tau, params_.body_force[0], params_.body_force[1]));
-        break;
-      case CollisionOperator::TRT:
-        stream_collide<Reference>(
-            geo, TRT<Compute>(params_.tau, params_.trt_magic, params_.body_force[0], params_.body_force[1]));
-        break;
-      case CollisionOperator::MRT: throw std::logic_error("MRT is not implemented");
+    if constexpr (std::is_same_v<T, float>) {
+      if (params_.float_rounding == FluidParams::FloatRounding::Stochastic) {
+        // Double arithmetic, unbiased rounding into float (stream_collide.hpp).
+        collide_with<Reference, double>(geo, StochasticRounding{step_seed()});
+      } else {
+        collide_with<Reference, float>(geo, RoundToNearest{});
+      }
+    } else {
+      collide_with<Reference, double>(geo, RoundToNearest{});
     }
+    ++step_count_;
     std::swap(a_, b_);
   }
 
-  template <bool Reference, class Op>
-  void stream_collide(const Geometry& geo, const Op& op) {
+  /// A different 32-bit seed per step (splitmix-style scramble of the step count).
+  std::uint32_t step_seed() const {
+    std::uint64_t z = static_cast<std::uint64_t>(step_count_) + 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<std::uint32_t>(z ^ (z >> 31));
+  }
+
+  template <bool Reference, class C, class Rounding>
+  void collide_with(const Geometry& geo, const Rounding& rounding) {
+    switch (params_.collision) {
+      case CollisionOperator::BGK:
+        stream_collide<Reference>(geo, BGK<C>(params_.tau, params_.body_force[0], params_.body_force[1]), rounding);
+        break;
+      case CollisionOperator::TRT:
+        stream_collide<Reference>(
+            geo, TRT<C>(params_.tau, params_.trt_magic, params_.body_force[0], params_.body_force[1]), rounding);
+        break;
+      case CollisionOperator::MRT: throw std::logic_error("MRT is not implemented");
+    }
+  }
+
+  template <bool Reference, class Op, class Rounding>
+  void stream_collide(const Geometry& geo, const Op& op, const Rounding& rounding) {
     using C = typename Op::value_type;
     auto zou_he = [&](int x, int y, C(&g)[d2q9::Q]) {
       const int side = geo.zou_he_side(x, y, params_);
@@ -200,12 +219,12 @@ class Engine {
                        op.force_x, op.force_y, g);
     };
     if constexpr (Reference) {
-      stream_collide_reference(a_, b_, geo.flags, op, zou_he);
+      stream_collide_reference(a_, b_, geo.flags, op, zou_he, rounding);
     } else {
       const bool parallel = geo.fluid_nodes >= kParallelNodes;
-      if (streaming_) stream_collide_fast<true>(a_, b_, geo.runs, geo.row_runs, op, parallel);
-      else stream_collide_fast<false>(a_, b_, geo.runs, geo.row_runs, op, parallel);
-      for (const auto& z : geo.zou_he_nodes) stream_collide_node(a_, b_, z.x, z.y, op, zou_he);
+      if (streaming_) stream_collide_fast<true>(a_, b_, geo.runs, geo.row_runs, op, rounding, parallel);
+      else stream_collide_fast<false>(a_, b_, geo.runs, geo.row_runs, op, rounding, parallel);
+      for (const auto& z : geo.zou_he_nodes) stream_collide_node(a_, b_, z.x, z.y, op, zou_he, rounding);
     }
   }
 
@@ -290,6 +309,7 @@ class Engine {
   FluidParams params_;
   Populations<T> a_, b_;  // a_: state at time t (post-collision); b_: written by the next step
   bool streaming_ = false;
+  std::int64_t step_count_ = 0;
 };
 
 struct Fluid::Impl {

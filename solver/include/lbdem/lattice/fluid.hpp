@@ -60,6 +60,12 @@ struct FluidParams {
   /// when the two lattices exceed 48 MiB (they then cannot live in the cache between steps).
   enum class Stores { Auto, Cached, Streaming };
   Stores stores = Stores::Auto;
+  /// Float storage only. Stochastic (default): double arithmetic and unbiased (stochastic,
+  /// hash-seeded, reproducible) rounding into float, which removes the coherent round-off drift
+  /// of steady flows (lattice/stream_collide.hpp): Poiseuille N = 64 within 3e-7 of double
+  /// instead of 4e-4. Nearest: float arithmetic and round-to-nearest stores (fastest).
+  enum class FloatRounding { Nearest, Stochastic };
+  FloatRounding float_rounding = FloatRounding::Stochastic;
 };
 
 /// The SI scene → lattice conversion used by the scene loader and the tests alike:

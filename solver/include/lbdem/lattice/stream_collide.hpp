@@ -10,6 +10,8 @@
 // buffer out with AVX-512 non-temporal stores, which bypass the cache. On lattices that fit in
 // the last-level cache ordinary stores are faster, so that is a run-time choice.
 #include <algorithm>
+#include <bit>
+#include <type_traits>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -30,6 +32,44 @@ struct FluidRun {
 
 /// Nodes per chunk of the fast kernel: 9 × 256 values stay in L1 (18 KiB in double).
 inline constexpr int kKernelChunk = 256;
+
+/// Storage rounding: how a population computed in the arithmetic precision C is written in the
+/// storage precision T. `key` identifies the (node, direction) so that a keyed rounding can be
+/// made reproducible: key = 9 (x + nx y) + i.
+struct RoundToNearest {
+  template <class T, class C>
+  inline T store(C value, std::uint32_t /*key*/) const {
+    return T(value);
+  }
+};
+
+/// Stochastic rounding of double arithmetic into float storage: the value goes to one of its two
+/// float neighbours with probabilities that make the rounding unbiased (E[stored] = value).
+/// Round-to-nearest makes the same rounding error every step once the flow is steady, so the
+/// errors add up coherently over the diffusive time N²/ν and act like a spurious body force of
+/// relative size ε_float·|f|/|F| (3e-4 of the Poiseuille profile at N = 64); unbiased rounding
+/// turns that into a random walk. The "random" numbers are a hash of the key and a per-step
+/// seed: runs stay bitwise reproducible and independent of the thread count.
+struct StochasticRounding {
+  std::uint32_t seed;
+  template <class T, class C>
+  inline T store(C value, std::uint32_t key) const {
+    static_assert(std::is_same_v<T, float> && std::is_same_v<C, double>);
+    std::uint32_t h = (key * 0x9E3779B1u) ^ seed;  // murmur3 finaliser
+    h ^= h >> 16;
+    h *= 0x85EBCA6Bu;
+    h ^= h >> 13;
+    h *= 0xC2B2AE35u;
+    h ^= h >> 16;
+    const double dither = double(h >> 8) * (1.0 / 16777216.0) - 0.5;  // uniform in [−½, ½)
+    // Spacing of floats at the value: 2^(e − 23) for a normal float of exponent e.
+    const std::uint32_t exponent_bits = std::bit_cast<std::uint32_t>(float(value)) & 0x7F800000u;
+    const float spacing = std::bit_cast<float>(exponent_bits > (23u << 23) ? exponent_bits - (23u << 23) : 0x00800000u);
+    // value + dither·spacing rounded to nearest lands on the upper neighbour with probability
+    // equal to the value's fractional distance from the lower one.
+    return float(value + dither * double(spacing));
+  }
+};
 
 namespace detail {
 
@@ -68,39 +108,41 @@ inline void store_fence() {
 /// node (flags: 0 fluid, 1 solid, 2 Zou–He; index x + 1 + (nx + 2)(y + 1)), gather, optional
 /// Zou–He (`zou_he(x, y, g)`), collide, store. Deliberately unoptimised: it is what the fast
 /// kernel is tested against.
-template <class T, class Op, class ZouHe>
+template <class T, class Op, class ZouHe, class Rounding>
 void stream_collide_reference(const Populations<T>& src, Populations<T>& dst, const std::vector<std::uint8_t>& flags,
-                              const Op& op, const ZouHe& zou_he) {
+                              const Op& op, const ZouHe& zou_he, const Rounding& rounding) {
   const int nx = src.nx(), ny = src.ny();
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
       const std::uint8_t flag = flags[static_cast<std::size_t>(x + 1) + static_cast<std::size_t>(nx + 2) * (y + 1)];
       if (flag == 1) continue;
       typename Op::value_type g[d2q9::Q];
-      #pragma GCC unroll 9
+#pragma GCC unroll 9
       for (int i = 0; i < d2q9::Q; ++i) g[i] = src.at(i, src.index(x - d2q9::ex[i], y - d2q9::ey[i]));
       if (flag == 2) zou_he(x, y, g);
       op.collide(g);
       const std::size_t n = dst.index(x, y);
-      #pragma GCC unroll 9
-      for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = T(g[i]);
+      const std::uint32_t key = 9u * static_cast<std::uint32_t>(x + nx * y);
+#pragma GCC unroll 9
+      for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], key + i);
     }
   }
 }
 
 /// One node through the same gather–collide–store sequence (used for Zou–He nodes by the fast
 /// path, so both paths run identical arithmetic there).
-template <class T, class Op, class ZouHe>
+template <class T, class Op, class ZouHe, class Rounding>
 inline void stream_collide_node(const Populations<T>& src, Populations<T>& dst, int x, int y, const Op& op,
-                                const ZouHe& zou_he) {
+                                const ZouHe& zou_he, const Rounding& rounding) {
   typename Op::value_type g[d2q9::Q];
-  #pragma GCC unroll 9
+#pragma GCC unroll 9
   for (int i = 0; i < d2q9::Q; ++i) g[i] = src.at(i, src.index(x - d2q9::ex[i], y - d2q9::ey[i]));
   zou_he(x, y, g);
   op.collide(g);
   const std::size_t n = dst.index(x, y);
-  #pragma GCC unroll 9
-  for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = T(g[i]);
+  const std::uint32_t key = 9u * static_cast<std::uint32_t>(x + src.nx() * y);
+#pragma GCC unroll 9
+  for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], key + i);
 }
 
 /// The fast fused kernel over fluid runs, OpenMP-parallel over rows (static schedule: the same
@@ -108,11 +150,12 @@ inline void stream_collide_node(const Populations<T>& src, Populations<T>& dst, 
 /// the thread anyway). `row_runs[y] .. row_runs[y + 1]` index the runs of row y.
 /// Streaming = true: chunk into an L1 buffer, then non-temporal stores. `parallel` = false runs
 /// on the calling thread (small lattices, where a fork-join costs more than the update).
-template <bool Streaming, class T, class Op>
+template <bool Streaming, class T, class Op, class Rounding>
 void stream_collide_fast(const Populations<T>& src, Populations<T>& dst, const std::vector<FluidRun>& runs,
-                         const std::vector<int>& row_runs, const Op& op, bool parallel = true) {
+                         const std::vector<int>& row_runs, const Op& op, const Rounding& rounding,
+                         bool parallel = true) {
   using C = typename Op::value_type;  // arithmetic precision
-  const int ny = src.ny();
+  const int ny = src.ny(), nx = src.nx();
 #pragma omp parallel if (parallel)
   {
     alignas(64) T buffer[d2q9::Q][Streaming ? kKernelChunk : 1];
@@ -124,7 +167,7 @@ void stream_collide_fast(const Populations<T>& src, Populations<T>& dst, const s
           const int n = std::min(kKernelChunk, run.x_end - x0);
           const T* from[d2q9::Q];
           T* to[d2q9::Q];
-          #pragma GCC unroll 9
+#pragma GCC unroll 9
           for (int i = 0; i < d2q9::Q; ++i) {
             from[i] = src.dir(i) + src.index(x0 - d2q9::ex[i], y - d2q9::ey[i]);
             to[i] = Streaming ? buffer[i] : dst.dir(i) + dst.index(x0, y);
@@ -132,11 +175,12 @@ void stream_collide_fast(const Populations<T>& src, Populations<T>& dst, const s
 #pragma omp simd
           for (int k = 0; k < n; ++k) {
             C g[d2q9::Q];
-            #pragma GCC unroll 9
+#pragma GCC unroll 9
             for (int i = 0; i < d2q9::Q; ++i) g[i] = C(from[i][k]);
             op.collide(g);
-            #pragma GCC unroll 9
-            for (int i = 0; i < d2q9::Q; ++i) to[i][k] = T(g[i]);
+            const std::uint32_t key = 9u * static_cast<std::uint32_t>(x0 + k + nx * y);
+#pragma GCC unroll 9
+            for (int i = 0; i < d2q9::Q; ++i) to[i][k] = rounding.template store<T>(g[i], key + i);
           }
           if constexpr (Streaming) {
             for (int i = 0; i < d2q9::Q; ++i) detail::stream_out(dst.dir(i) + dst.index(x0, y), buffer[i], n);
