@@ -2,39 +2,21 @@
 // code 2 and the message fragment listed in cases.json (the JSON path and the rule), never
 // crashing; every scene shipped in scenes/ is accepted with exit code 0.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "process.hpp"
 #include "results.hpp"
 
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
+using lbdem::verify::CommandResult;
 
-CommandResult run_check(const std::string& scene) {
-  const char* bin = std::getenv("LBDEM_BINARY");
-  EXPECT_NE(bin, nullptr) << "LBDEM_BINARY not set (run through ctest)";
-  std::string cmd = std::string(bin ? bin : "lbdem") + " check '" + scene + "' 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+CommandResult run_check(const std::string& scene) { return lbdem::verify::run_lbdem("check '" + scene + "'"); }
 
 const std::string kDir = std::string(LBDEM_SOURCE_DIR) + "/verification/bad-scenes";
 

@@ -3,11 +3,7 @@
 // resolved scene loads back to the same resolved scene; a fluid blow-up and a DEM overlap blow-up
 // stop with exit code 3 and a message naming the step, the place and the quantity (SPEC.md §6).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,29 +11,16 @@
 
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
+#include "process.hpp"
 #include "reference.hpp"
 #include "results.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
+using lbdem::verify::CommandResult;
 
-CommandResult lbdem(const std::string& args) {
-  const char* bin = std::getenv("LBDEM_BINARY");
-  std::string cmd = std::string(bin ? bin : "lbdem") + " " + args + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+CommandResult lbdem(const std::string& args) { return lbdem::verify::run_lbdem(args); }
 
 std::string scene(const std::string& name) { return lbdem::verify::case_dir("cli") + "/scenes/" + name + ".json"; }
 std::string out_dir(const std::string& name) {
