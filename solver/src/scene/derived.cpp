@@ -232,9 +232,9 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     row("relaxation time tau", num(d.tau));
     row("lattice viscosity (tau-1/2)/3", num(d.nu_lattice));
     row("lattice size", std::to_string(d.nx) + " x " + std::to_string(d.ny),
-        "(" + num(double(d.nx) * d.ny / 1e6) + " M nodes)");
+        std::string("(").append(num(double(d.nx) * d.ny / 1e6)).append(" M nodes)"));
     row("expected max velocity", num(d.expected_max_velocity), "m/s");
-    row("expected Mach number", num(d.mach), "(limit " + num(sc.fluid->mach_limit) + ")");
+    row("expected Mach number", num(d.mach), std::string("(limit ").append(num(sc.fluid->mach_limit)).append(")"));
     row("body force (lattice)", num(d.body_acceleration_lattice[0]) + ", " + num(d.body_acceleration_lattice[1]));
     const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
     row("stability map: max stable Mach", std::isfinite(map_mach) ? num(map_mach) : std::string("tau outside the map"));
