@@ -1,0 +1,9 @@
+# Biaxial compression of a bonded hexagonal packing (issue 5, points 2-6; paper §4.1, Table 1,
+# Figs. 5-8), driven through lbdem::Simulation on scenes loaded by the scene loader.
+#   biaxial_quick (fast): 160 discs, three bond strengths, determinism, VTP output of breaks.
+#   biaxial_full  (slow): 600 discs, three strengths, convergence in loading velocity and δt,
+#                         shear-band localisation and the Fig. 6/7/8 series.
+lbdem_add_case(NAME biaxial_quick SOURCES test_biaxial.cpp LABELS fast TIMEOUT 300
+               TARGET verify_biaxial FILTER "BiaxialQuick.*")
+lbdem_add_case(NAME biaxial_full SOURCES test_biaxial.cpp LABELS slow TIMEOUT 3600
+               TARGET verify_biaxial FILTER "BiaxialFull.*")
