@@ -127,9 +127,9 @@ TEST(LbmKernels, FastEqualsReference) {
 
 TEST(LbmKernels, ThreadCountDoesNotChangeTheResult) {
   Results& res = Results::of("lbm_kernels");
-  // Large enough to run the kernel in parallel (≥ 16384 fluid nodes).
+  // Large enough to run the kernel in parallel (≥ 65536 fluid nodes, lattice/fluid.cpp).
   for (Precision precision : {Precision::Double, Precision::Float}) {
-  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, precision, FluidParams::Stores::Auto, 256, 128);
+  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, precision, FluidParams::Stores::Auto, 384, 192);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     Fluid f(p);

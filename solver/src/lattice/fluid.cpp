@@ -25,7 +25,7 @@ constexpr std::size_t kStreamingStoreBytes = std::size_t(48) << 20;
 
 /// Below this many fluid nodes a step runs on one thread: an OpenMP fork-join (a few µs, much
 /// more when the cores are shared) costs more than updating the nodes.
-constexpr std::size_t kParallelNodes = 16384;
+constexpr std::size_t kParallelNodes = 65536;
 
 bool is_zou_he(BoundaryType t) { return t == BoundaryType::Velocity || t == BoundaryType::Pressure; }
 

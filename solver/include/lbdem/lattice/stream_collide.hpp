@@ -64,7 +64,8 @@ struct StochasticRounding {
     const double dither = double(h >> 8) * (1.0 / 16777216.0) - 0.5;  // uniform in [−½, ½)
     // Spacing of floats at the value: 2^(e − 23) for a normal float of exponent e.
     const std::uint32_t exponent_bits = std::bit_cast<std::uint32_t>(float(value)) & 0x7F800000u;
-    const float spacing = std::bit_cast<float>(exponent_bits > (23u << 23) ? exponent_bits - (23u << 23) : 0x00800000u);
+    // (Branch-free so that the loop vectorises; below 2^-103 the spacing used is 2^-126.)
+    const float spacing = std::bit_cast<float>(std::max(exponent_bits, 24u << 23) - (23u << 23));
     // value + dither·spacing rounded to nearest lands on the upper neighbour with probability
     // equal to the value's fractional distance from the lower one.
     return float(value + dither * double(spacing));
