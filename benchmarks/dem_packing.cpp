@@ -87,6 +87,12 @@ void BM_DemHexPacking(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["contacts_per_disc"] = 2.0 * dem.monitors().contacts / n;
   state.counters["list_rebuilds"] = static_cast<double>(dem.neighbour_rebuilds() - rebuilds0);
+  // Where the time goes (shares of the step, whole run including warm-up).
+  const auto& t = dem.timers();
+  state.counters["share_contacts"] = t.contacts / t.total();
+  state.counters["share_walls"] = t.walls / t.total();
+  state.counters["share_sum_kick_drift"] = (t.sum_and_kick + t.drift) / t.total();
+  state.counters["share_neighbours"] = t.neighbours / t.total();
 }
 
 // 624 = 24 × 26, 10 000 = 100 × 100, 40 000 = 200 × 200 (LAMMPS hex cells: 24 × 13, 100 × 50, 200 × 100)

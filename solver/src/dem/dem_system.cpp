@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "lbdem/core/error.hpp"
 
 namespace lbdem::dem {
@@ -152,11 +154,17 @@ void DemSystem::step() { run(1); }
 void DemSystem::run(std::int64_t steps) {
   if (steps <= 0) return;
   if (!(config_.dt > 0.0)) throw std::logic_error("DemSystem::step: δt not set");
+  double t0 = omp_get_wtime();
   half_kick_and_drift();
+  timers_.drift += omp_get_wtime() - t0;
   for (std::int64_t s = 0; s < steps; ++s) {
     const bool last = s + 1 == steps;
     move_walls();
-    if (neighbours_stale()) build_neighbours();
+    if (neighbours_stale()) {
+      t0 = omp_get_wtime();
+      build_neighbours();
+      timers_.neighbours += omp_get_wtime() - t0;
+    }
     compute_forces(last ? ForcePass::Kick : ForcePass::KickAndDrift);
     ++step_;
     time_ += config_.dt;
@@ -475,17 +483,23 @@ void DemSystem::build_neighbours() {
 // thread barrier per step.
 void DemSystem::compute_forces(ForcePass pass) {
   const bool clip = config_.clip_normal_tension;
+  const double t0 = omp_get_wtime();
   if (any_bond_) {
     clip ? pair_forces<true, true>() : pair_forces<false, true>();
   } else {
     clip ? pair_forces<true, false>() : pair_forces<false, false>();
   }
+  const double t1 = omp_get_wtime();
   wall_forces();
+  const double t2 = omp_get_wtime();
+  timers_.contacts += t1 - t0;
+  timers_.walls += t2 - t1;
   switch (pass) {
     case ForcePass::SumOnly: gather_forces<ForcePass::SumOnly>(); break;
     case ForcePass::Kick: gather_forces<ForcePass::Kick>(); break;
     case ForcePass::KickAndDrift: gather_forces<ForcePass::KickAndDrift>(); break;
   }
+  timers_.sum_and_kick += omp_get_wtime() - t2;
   if (pending_breaks_ > 0) collect_breaks();
 }
 

@@ -100,6 +100,16 @@ struct DemMonitors {
   double total() const { return translational_kinetic + rotational_kinetic + elastic + gravitational; }
 };
 
+/// Wall-clock seconds spent in each phase of the step since construction (omp_get_wtime).
+struct DemTimers {
+  double drift = 0.0;       // first half kick + drift (alone only at the start of run())
+  double neighbours = 0.0;  // Verlet list rebuilds
+  double contacts = 0.0;    // pair kernel
+  double walls = 0.0;       // wall contacts, serial
+  double sum_and_kick = 0.0;  // per-particle force sum + kick (+ next drift inside run())
+  double total() const { return drift + neighbours + contacts + walls + sum_and_kick; }
+};
+
 struct BreakCounters {
   std::int64_t total = 0, tension = 0, shear = 0;
 };
@@ -164,6 +174,7 @@ class DemSystem {
   const std::vector<std::string>& species_names() const { return species_names_; }
   const ContactLawParams& pair_params(int a, int b) const { return pair_params_[a * n_species_ + b]; }
   std::int64_t neighbour_rebuilds() const { return rebuilds_; }
+  const DemTimers& timers() const { return timers_; }
   std::size_t neighbour_pairs() const { return pair_j_.size(); }
 
  private:
@@ -219,6 +230,7 @@ class DemSystem {
   std::vector<std::int32_t> breaks_per_particle_;
   int pending_breaks_ = 0;
 
+  DemTimers timers_;
   double time_ = 0.0;
   std::int64_t step_ = 0;
   std::int64_t rebuilds_ = 0;
