@@ -90,7 +90,7 @@ TEST(Couette, MovingWallsGiveTheExactLinearProfile) {
       }
     }
   }
-  res.series("errors", {"operator(0=BGK,1=TRT)", "tau", "N", "l2_error"}, {ops, taus, ns, errors});
+  res.series("errors", {"operator_0BGK_1TRT", "tau", "N", "l2_error"}, {ops, taus, ns, errors});
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ def main():
     d = os.path.join(results, "poiseuille")
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for op in ("BGK", "TRT"):
-        for prec, style in (("double", "o-"), ("float", "s--")):
+        for prec, style in (("double", "o-"), ("float", "s--"), ("float-nearest", "^:")):
             p = os.path.join(d, f"error_vs_N_{op}_{prec}.csv")
             if not os.path.exists(p):
                 continue
@@ -49,13 +49,14 @@ def main():
         fig, ax = plt.subplots(figsize=(5.5, 4))
         keys = list(s.keys())
         op_k, pr_k, n_k, e_k, t_k = keys[0], keys[1], keys[2], keys[3], keys[4]
+        names = {0.0: "double", 1.0: "float", 2.0: "float-nearest"}
         for op in (0.0, 1.0):
-            for pr in (0.0, 1.0):
+            for pr in (0.0, 1.0, 2.0):
                 idx = [i for i in range(len(s[n_k])) if s[op_k][i] == op and s[pr_k][i] == pr]
                 if not idx:
                     continue
                 ax.loglog([max(s[t_k][i], 1e-4) for i in idx], [max(s[e_k][i], 1e-16) for i in idx], "o-",
-                          label=f"{'BGK' if op == 0 else 'TRT'} {'double' if pr == 0 else 'float'}")
+                          label=f"{'BGK' if op == 0 else 'TRT'} {names[pr]}")
         ax.set_xlabel("wall time to steady state [s]")
         ax.set_ylabel("relative L2 velocity error")
         ax.set_title("Poiseuille: accuracy against cost")

@@ -150,7 +150,7 @@ void write_cost_table() {
     const double v[6] = {r.op, r.precision, r.width, r.error, r.seconds, r.steps};
     for (int k = 0; k < 6; ++k) cols[k].push_back(v[k]);
   }
-  results().series("error_vs_cost", {"operator(0=BGK,1=TRT)", "precision(0=double,1=float,2=float-nearest)", "N",
+  results().series("error_vs_cost", {"operator_0BGK_1TRT", "precision_0double_1float_2floatnearest", "N",
                                      "l2_error", "wall_seconds", "steps"},
                    cols);
   // The same table in the report's accuracy-against-cost format (ci/report.py: pareto.csv).
