@@ -253,3 +253,42 @@ TEST(LbmKernels, LinkHookGivesMomentumExchangeBalancingTheBodyForce) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The SI scene → lattice conversion the scene loader and the tests share (fluid.hpp):
+/// δx = 1e-4 m, δt = 1e-3 s, ρ0 = 1000 kg/m³, ν = 1e-6 m²/s give τ = ½ + 3νδt/δx² = 0.8 (eq. 2);
+/// −∇p/ρ0 = 2e-3 m/s² is 2e-5 δx/δt²; 0.5 Pa gauge is 0.05 in units of ρ0δx²/δt² = 10 Pa,
+/// hence ρ = 1 + 3·0.05 (eq. 8); 0.01 m/s is 0.1 δx/δt.
+TEST(LbmKernels, SceneConversionToLatticeUnits) {
+  Results& res = Results::of("lbm_kernels");
+  lbdem::FluidScene scene;
+  scene.density = 1000.0;
+  scene.viscosity = 1e-6;
+  scene.pressure_gradient = {-2.0, 0.0};
+  scene.body_acceleration = {0.0, -1e-3};
+  scene.boundaries[lbdem::kXMin].type = BoundaryType::Pressure;
+  scene.boundaries[lbdem::kXMin].pressure = 0.5;
+  scene.boundaries[lbdem::kXMax].type = BoundaryType::Pressure;
+  scene.boundaries[lbdem::kYMax].type = BoundaryType::BounceBack;
+  scene.boundaries[lbdem::kYMax].velocity = {0.01, 0.0};
+  scene.boundaries[lbdem::kYMin].type = BoundaryType::BounceBack;
+  const lbdem::Units units(1e-4, 1e-3, 1000.0);
+  const FluidParams p = lbdem::lbm::fluid_params_from_scene(scene, units, 40, 20);
+  const struct {
+    const char* what;
+    double got, expected;
+  } rows[] = {{"tau", p.tau, 0.8},
+              {"body force x (pressure gradient)", p.body_force[0], 2e-5},
+              {"body force y (gravity)", p.body_force[1], -1e-5},
+              {"inlet density", p.boundaries[lbdem::kXMin].density, 1.15},
+              {"outlet density (0 Pa gauge)", p.boundaries[lbdem::kXMax].density, 1.0},
+              {"lid velocity", p.boundaries[lbdem::kYMax].velocity[0], 0.1}};
+  for (const auto& r : rows)
+    EXPECT_TRUE(res.check_against(ref(), std::string("scene conversion: ") + r.what, r.got, r.expected, "scene_conversion"));
+  EXPECT_EQ(p.nx, 40);
+  EXPECT_EQ(p.ny, 20);
+  EXPECT_NO_THROW(Fluid{p});
+}
+
+}  // namespace
