@@ -34,11 +34,13 @@ struct FluidRun {
 inline constexpr int kKernelChunk = 256;
 
 /// Storage rounding: how a population computed in the arithmetic precision C is written in the
-/// storage precision T. `key` identifies the (node, direction) so that a keyed rounding can be
-/// made reproducible: key = 9 (x + nx y) + i.
+/// storage precision T. A rounding may carry per-node state (for stochastic rounding, a random
+/// stream): `node_state(key)` starts it from the node's key x + nx·y, `store` advances it once
+/// per direction, in direction order.
 struct RoundToNearest {
+  inline std::uint32_t node_state(std::uint32_t /*key*/) const { return 0; }
   template <class T, class C>
-  inline T store(C value, std::uint32_t /*key*/) const {
+  inline T store(C value, std::uint32_t& /*state*/) const {
     return T(value);
   }
 };
@@ -47,24 +49,31 @@ struct RoundToNearest {
 /// float neighbours with probabilities that make the rounding unbiased (E[stored] = value).
 /// Round-to-nearest makes the same rounding error every step once the flow is steady, so the
 /// errors add up coherently over the diffusive time N²/ν and act like a spurious body force of
-/// relative size ε_float·|f|/|F| (3e-4 of the Poiseuille profile at N = 64); unbiased rounding
-/// turns that into a random walk. The "random" numbers are a hash of the key and a per-step
-/// seed: runs stay bitwise reproducible and independent of the thread count.
+/// relative size ε_float·|f|/|F| (4e-4 of the Poiseuille profile at N = 64); unbiased rounding
+/// turns that into a random walk (3e-7). The random numbers are a hash of the node and a
+/// per-step seed, then a xorshift per direction: runs stay bitwise reproducible and
+/// independent of the thread count.
 struct StochasticRounding {
   std::uint32_t seed;
-  template <class T, class C>
-  inline T store(C value, std::uint32_t key) const {
-    static_assert(std::is_same_v<T, float> && std::is_same_v<C, double>);
+  inline std::uint32_t node_state(std::uint32_t key) const {
     std::uint32_t h = (key * 0x9E3779B1u) ^ seed;  // murmur3 finaliser
     h ^= h >> 16;
     h *= 0x85EBCA6Bu;
     h ^= h >> 13;
     h *= 0xC2B2AE35u;
     h ^= h >> 16;
-    const double dither = double(h >> 8) * (1.0 / 16777216.0) - 0.5;  // uniform in [−½, ½)
-    // Spacing of floats at the value: 2^(e − 23) for a normal float of exponent e.
+    return h | 1u;  // xorshift needs a non-zero state
+  }
+  template <class T, class C>
+  inline T store(C value, std::uint32_t& state) const {
+    static_assert(std::is_same_v<T, float> && std::is_same_v<C, double>);
+    state ^= state << 13;  // xorshift32 (Marsaglia 2003)
+    state ^= state >> 17;
+    state ^= state << 5;
+    const double dither = double(state >> 8) * (1.0 / 16777216.0) - 0.5;  // uniform in [−½, ½)
+    // Spacing of floats at the value: 2^(e − 23) for a normal float of exponent e
+    // (branch-free so that the loop vectorises; below 2^-103 the spacing used is 2^-126).
     const std::uint32_t exponent_bits = std::bit_cast<std::uint32_t>(float(value)) & 0x7F800000u;
-    // (Branch-free so that the loop vectorises; below 2^-103 the spacing used is 2^-126.)
     const float spacing = std::bit_cast<float>(std::max(exponent_bits, 24u << 23) - (23u << 23));
     // value + dither·spacing rounded to nearest lands on the upper neighbour with probability
     // equal to the value's fractional distance from the lower one.
@@ -123,9 +132,9 @@ void stream_collide_reference(const Populations<T>& src, Populations<T>& dst, co
       if (flag == 2) zou_he(x, y, g);
       op.collide(g);
       const std::size_t n = dst.index(x, y);
-      const std::uint32_t key = 9u * static_cast<std::uint32_t>(x + nx * y);
+      std::uint32_t state = rounding.node_state(static_cast<std::uint32_t>(x + nx * y));
 #pragma GCC unroll 9
-      for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], key + i);
+      for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], state);
     }
   }
 }
@@ -141,9 +150,9 @@ inline void stream_collide_node(const Populations<T>& src, Populations<T>& dst, 
   zou_he(x, y, g);
   op.collide(g);
   const std::size_t n = dst.index(x, y);
-  const std::uint32_t key = 9u * static_cast<std::uint32_t>(x + src.nx() * y);
+  std::uint32_t state = rounding.node_state(static_cast<std::uint32_t>(x + src.nx() * y));
 #pragma GCC unroll 9
-  for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], key + i);
+  for (int i = 0; i < d2q9::Q; ++i) dst.at(i, n) = rounding.template store<T>(g[i], state);
 }
 
 /// The fast fused kernel over fluid runs, OpenMP-parallel over rows (static schedule: the same
@@ -179,9 +188,9 @@ void stream_collide_fast(const Populations<T>& src, Populations<T>& dst, const s
 #pragma GCC unroll 9
             for (int i = 0; i < d2q9::Q; ++i) g[i] = C(from[i][k]);
             op.collide(g);
-            const std::uint32_t key = 9u * static_cast<std::uint32_t>(x0 + k + nx * y);
+            std::uint32_t state = rounding.node_state(static_cast<std::uint32_t>(x0 + k + nx * y));
 #pragma GCC unroll 9
-            for (int i = 0; i < d2q9::Q; ++i) to[i][k] = rounding.template store<T>(g[i], key + i);
+            for (int i = 0; i < d2q9::Q; ++i) to[i][k] = rounding.template store<T>(g[i], state);
           }
           if constexpr (Streaming) {
             for (int i = 0; i < d2q9::Q; ++i) detail::stream_out(dst.dir(i) + dst.index(x0, y), buffer[i], n);
