@@ -429,7 +429,9 @@ void DemSystem::build_neighbours() {
   const std::size_t pairs = pair_j_.size();
   pair_fx_.assign(pairs, 0.0);
   pair_fy_.assign(pairs, 0.0);
-  pair_torque_i_.assign(pairs, 0.0);
+  row_fx_.assign(n, 0.0);
+  row_fy_.assign(n, 0.0);
+  row_torque_.assign(n, 0.0);
   pair_torque_j_.assign(pairs, 0.0);
 
   // Transposed index: for each particle, the pairs where it is the partner j, in pair order.
@@ -526,8 +528,10 @@ void DemSystem::pair_forces() {
   ContactState* state = contact_.data();
   double* pfx = pair_fx_.data();
   double* pfy = pair_fy_.data();
-  double* tqi = pair_torque_i_.data();
   double* tqj = pair_torque_j_.data();
+  double* own_fx = row_fx_.data();
+  double* own_fy = row_fy_.data();
+  double* own_tq = row_torque_.data();
   double* diss = dissipated_.data();
   const ContactLawParams* laws = pair_params_.data();
   const int ns = n_species_;
@@ -538,6 +542,7 @@ void DemSystem::pair_forces() {
 #pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : worst) reduction(+ : breaks)
   for (std::int64_t i = 0; i < n; ++i) {
     double dissipated_here = 0.0;
+    double row_fx = 0.0, row_fy = 0.0, row_tq = 0.0;  // this row's forces on i, summed in row order
     const double xi = x[i], yi = y[i], ri = r[i];
     const ContactLawParams* law_row = laws + sp[i] * ns;
     for (std::int32_t k = begin[i]; k < begin[i + 1]; ++k) {
@@ -557,8 +562,9 @@ void DemSystem::pair_forces() {
         }
         pfx[k] = -repulsion * dx;
         pfy[k] = -repulsion * dy;
-        tqi[k] = 0.0;
         tqj[k] = 0.0;
+        row_fx += pfx[k];
+        row_fy += pfy[k];
         continue;
       }
       const double distance = std::sqrt(d2);
@@ -588,11 +594,16 @@ void DemSystem::pair_forces() {
       }
       pfx[k] = -f.normal * nx + f.tangential * tx;
       pfy[k] = -f.normal * ny + f.tangential * ty;
-      tqi[k] = ri * f.tangential;
       tqj[k] = r[j] * f.tangential;
+      row_fx += pfx[k];
+      row_fy += pfy[k];
+      row_tq += ri * f.tangential;
       dissipated_here += f.dissipated;
     }
     diss[i] += dissipated_here;
+    own_fx[i] = row_fx;
+    own_fy[i] = row_fy;
+    own_tq[i] = row_tq;
   }
   pending_breaks_ += breaks;
   if (worst != std::numeric_limits<std::int64_t>::max()) {
@@ -632,12 +643,13 @@ void DemSystem::gather_forces() {
   double* w = p_.omega.data();
   std::int64_t bad = n;
   const double gx = config_.gravity[0], gy = config_.gravity[1];
-  const std::int32_t* begin = row_begin_.data();
   const std::int32_t* rbegin = reverse_begin_.data();
   const std::int32_t* rpair = reverse_pair_.data();
   const double* pfx = pair_fx_.data();
   const double* pfy = pair_fy_.data();
-  const double* tqi = pair_torque_i_.data();
+  const double* own_fx = row_fx_.data();
+  const double* own_fy = row_fy_.data();
+  const double* own_tq = row_torque_.data();
   const double* tqj = pair_torque_j_.data();
   const double* m = p_.mass.data();
   const double* efx = p_.external_fx.data();
@@ -649,12 +661,7 @@ void DemSystem::gather_forces() {
 #pragma omp parallel for schedule(static) if (n >= config_.parallel_min_particles) reduction(min : bad) \
     reduction(max : max_d2)
   for (std::int64_t i = 0; i < n; ++i) {
-    double sx = efx[i] + m[i] * gx, sy = efy[i] + m[i] * gy, st = etq[i];
-    for (std::int32_t k = begin[i]; k < begin[i + 1]; ++k) {
-      sx += pfx[k];
-      sy += pfy[k];
-      st += tqi[k];
-    }
+    double sx = efx[i] + m[i] * gx + own_fx[i], sy = efy[i] + m[i] * gy + own_fy[i], st = etq[i] + own_tq[i];
     for (std::int32_t s = rbegin[i]; s < rbegin[i + 1]; ++s) {
       const std::int32_t k = rpair[s];
       sx -= pfx[k];

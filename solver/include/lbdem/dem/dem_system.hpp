@@ -213,7 +213,8 @@ class DemSystem {
   std::vector<std::int32_t> row_begin_;   // n + 1
   std::vector<std::int32_t> pair_j_;
   std::vector<ContactState> contact_;
-  std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;  // force on i
+  std::vector<double> pair_fx_, pair_fy_, pair_torque_j_;  // force on i, torque on j, per pair
+  std::vector<double> row_fx_, row_fy_, row_torque_;  // per particle: sum over its own row
   std::vector<std::int32_t> reverse_begin_, reverse_pair_;  // pairs where the particle is j
   // near-wall lists: per wall, particles within the skin at the last build
   struct WallContact {
