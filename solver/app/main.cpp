@@ -24,8 +24,9 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"lbdem " LBDEM_VERSION
-               " - reference LBM-DEM solver (D2Q9 lattice Boltzmann, 2D discrete elements with contact bonds)"};
+  CLI::App app{
+      "lbdem " LBDEM_VERSION
+      " - reference LBM-DEM solver (D2Q9 lattice Boltzmann, 2D discrete elements with contact bonds)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(LBDEM_VERSION));
 
@@ -33,25 +34,30 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool quiet = false;
   auto* check = app.add_subcommand(
-      "check", "Load and validate a scene, convert SI to lattice units, print the derived parameters "
-               "(dx, dt, tau, lattice size, Mach, DEM critical step, ...) and apply the stability rules. "
-               "Exit 2 with the JSON path and the rule when the scene is invalid or would be unstable.");
+      "check",
+      "Load and validate a scene, convert SI to lattice units, print the derived parameters "
+      "(dx, dt, tau, lattice size, Mach, DEM critical step, ...) and apply the stability rules. "
+      "Exit 2 with the JSON path and the rule when the scene is invalid or would be unstable.");
   check->add_option("scene", scene_path, "Scene file (JSON, SI units, schema_version 1)")->required();
-  check->add_option("--set", overrides, "Override a scene value before validation: path=value, path as "
-                                        "fluid.tau or /fluid/tau, value as JSON (repeatable)");
+  check->add_option("--set", overrides,
+                    "Override a scene value before validation: path=value, path as "
+                    "fluid.tau or /fluid/tau, value as JSON (repeatable)");
   check->add_flag("-q,--quiet", quiet, "Print nothing on success (errors still go to stderr)");
 
   lbdem::RunOptions run_options;
   auto* run = app.add_subcommand(
-      "run", "Run a scene. Writes into the output folder: scene.resolved.json (defaults filled in), "
-             "monitors.csv (time series), summary.json, and VTK files (VTI fields, VTP particles and "
-             "bonds, a PVD index per kind) at the scene's intervals. Progress on stderr when it is a terminal.");
+      "run",
+      "Run a scene. Writes into the output folder: scene.resolved.json (defaults filled in), "
+      "monitors.csv (time series), summary.json, and VTK files (VTI fields, VTP particles and "
+      "bonds, a PVD index per kind) at the scene's intervals. Progress on stderr when it is a terminal.");
   run->add_option("scene", scene_path, "Scene file (JSON, SI units, schema_version 1)")->required();
   run->add_option("-o,--out", run_options.output_dir, "Output folder (created; default: out/<scene name>)");
-  run->add_option("-t,--threads", run_options.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+  run->add_option("-t,--threads", run_options.threads,
+                  "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--set", overrides, "Override a scene value before validation: path=value, path as "
-                                      "fluid.tau or /fluid/tau, value as JSON (repeatable)");
+  run->add_option("--set", overrides,
+                  "Override a scene value before validation: path=value, path as "
+                  "fluid.tau or /fluid/tau, value as JSON (repeatable)");
   run->add_flag("--no-progress", run_options.no_progress, "Never print the progress line");
   run->add_flag("--no-vtk", run_options.no_vtk, "Write no VTK files (monitors and summary only)");
 

@@ -16,7 +16,9 @@ namespace {
 
 using lbdem::verify::CommandResult;
 
-CommandResult run_check(const std::string& scene) { return lbdem::verify::run_lbdem("check '" + scene + "'"); }
+CommandResult run_check(const std::string& scene) {
+  return lbdem::verify::run_lbdem("check '" + scene + "'");
+}
 
 const std::string kDir = std::string(LBDEM_SOURCE_DIR) + "/verification/bad-scenes";
 
@@ -32,13 +34,14 @@ TEST(BadScenes, EachIsRejectedWithExitCode2AndItsMessage) {
     auto r = run_check(kDir + "/scenes/" + file);
     EXPECT_EQ(r.exit_code, 2) << file << " printed:\n" << r.output;
     EXPECT_NE(r.output.find(fragment), std::string::npos)
-        << file << ": expected the fragment \"" << fragment << "\" in:\n" << r.output;
+        << file << ": expected the fragment \"" << fragment << "\" in:\n"
+        << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n') >= 1, true);
     if (r.exit_code == 2 && r.output.find(fragment) != std::string::npos) ++matched;
   }
   auto& res = lbdem::verify::Results::of("bad_scenes");
-  res.record("invalid scenes rejected with exit 2 and their message", matched, double(cases.size()),
-             "all", matched == int(cases.size()), "scenes",
+  res.record("invalid scenes rejected with exit 2 and their message", matched, double(cases.size()), "all",
+             matched == int(cases.size()), "scenes",
              "each scene names the JSON path and the rule it breaks (cases.json)");
 }
 

@@ -20,9 +20,13 @@ namespace fs = std::filesystem;
 
 using lbdem::verify::CommandResult;
 
-CommandResult lbdem(const std::string& args) { return lbdem::verify::run_lbdem(args); }
+CommandResult lbdem(const std::string& args) {
+  return lbdem::verify::run_lbdem(args);
+}
 
-std::string scene(const std::string& name) { return lbdem::verify::case_dir("cli") + "/scenes/" + name + ".json"; }
+std::string scene(const std::string& name) {
+  return lbdem::verify::case_dir("cli") + "/scenes/" + name + ".json";
+}
 std::string out_dir(const std::string& name) {
   std::string d = lbdem::verify::Results::results_dir() + "/cli/out_" + name;
   fs::remove_all(d);
@@ -71,8 +75,9 @@ TEST(Cli, RunWritesOutputsAndResolvedSceneRoundTrips) {
     auto check = lbdem("check -q " + dir + "/scene.resolved.json");
     EXPECT_EQ(check.exit_code, 0) << check.output;
   }
-  lbdem::verify::Results::of("cli").record("run writes resolved scene, CSV, summary, VTK; resolved reloads identically",
-                                           1, 1, "all", !HasFailure());
+  lbdem::verify::Results::of("cli").record(
+      "run writes resolved scene, CSV, summary, VTK; resolved reloads identically", 1, 1, "all",
+      !HasFailure());
 }
 
 TEST(Cli, BlowUpExitsWith3NamingStepPlaceQuantity) {
@@ -97,8 +102,8 @@ TEST(Cli, BlowUpExitsWith3NamingStepPlaceQuantity) {
     EXPECT_NE(r.output.find("particle"), std::string::npos) << r.output;
     EXPECT_TRUE(fs::exists(dir + "/particles.pvd"));
   }
-  lbdem::verify::Results::of("cli").record("blow-ups stop with exit 3 naming step, place, quantity", 1, 1, "all",
-                                           !HasFailure());
+  lbdem::verify::Results::of("cli").record("blow-ups stop with exit 3 naming step, place, quantity", 1, 1,
+                                           "all", !HasFailure());
 }
 
 // Requirement: only what a scene uses is built (SPEC.md §5 "skip what a scene doesn't need").
@@ -110,8 +115,9 @@ TEST(Cli, OnlyWhatTheSceneUsesIsBuilt) {
   EXPECT_FALSE(dem_only.has_fluid()) << "a DEM-only scene must not allocate a lattice";
   EXPECT_TRUE(dem_only.has_dem());
   EXPECT_EQ(dem_only.dem()->bond_count(), 0u) << "no bonds section, no bonds";
-  lbdem::verify::Results::of("cli").record("fluid-only builds no DEM, DEM-only no lattice, no bonds without a bonds section",
-                                           1, 1, "all", !HasFailure());
+  lbdem::verify::Results::of("cli").record(
+      "fluid-only builds no DEM, DEM-only no lattice, no bonds without a bonds section", 1, 1, "all",
+      !HasFailure());
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 namespace lbdem::verify {
 
 struct CommandResult {
-  int exit_code = -1;      // the process's exit code (128 + signal if it was killed)
-  std::string output;      // stdout and stderr, interleaved
+  int exit_code = -1;  // the process's exit code (128 + signal if it was killed)
+  std::string output;  // stdout and stderr, interleaved
 };
 
 /// Runs `lbdem <args>` through the shell, stdout and stderr captured together.

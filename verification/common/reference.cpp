@@ -19,10 +19,14 @@ bool Tolerance::accepts(double measured, double reference) const {
 std::string Tolerance::describe() const {
   std::ostringstream s;
   s.precision(3);
-  if (kind == "absolute" || kind == "range") s << "± " << value;
-  else if (kind == "relative") s << "± " << value * 100 << " %";
-  else if (kind == "max") s << "≤ " << value;
-  else if (kind == "min") s << "≥ " << value;
+  if (kind == "absolute" || kind == "range")
+    s << "± " << value;
+  else if (kind == "relative")
+    s << "± " << value * 100 << " %";
+  else if (kind == "max")
+    s << "≤ " << value;
+  else if (kind == "min")
+    s << "≥ " << value;
   return s.str();
 }
 
@@ -46,7 +50,9 @@ Reference::Reference(const std::string& case_name) : case_(case_name) {
   }
 }
 
-std::string Reference::dir() const { return std::string(LBDEM_REFERENCE_DIR) + "/" + case_; }
+std::string Reference::dir() const {
+  return std::string(LBDEM_REFERENCE_DIR) + "/" + case_;
+}
 
 bool Reference::has_value(const std::string& name) const {
   return meta_.contains("values") && meta_["values"].contains(name);

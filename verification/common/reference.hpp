@@ -10,8 +10,8 @@
 //                                 "reason": "..." } } }
 // kind: absolute |m − r| ≤ t; relative |m − r| ≤ t·|r|; max m ≤ t; min m ≥ t;
 //       range r − t ≤ m ≤ r + t (same as absolute, for orders of convergence).
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

@@ -13,7 +13,9 @@ namespace lbdem::verify {
 namespace fs = std::filesystem;
 
 namespace {
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 double from_json(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
 }
@@ -55,8 +57,9 @@ Results::Results(std::string case_name) : case_(std::move(case_name)) {
   }
 }
 
-void Results::record(const std::string& quantity, double measured, double reference, const std::string& tolerance,
-                     bool pass, const std::string& unit, const std::string& note) {
+void Results::record(const std::string& quantity, double measured, double reference,
+                     const std::string& tolerance, bool pass, const std::string& unit,
+                     const std::string& note) {
   Row row{quantity, unit, tolerance, note, measured, reference, pass, false};
   bool replaced = false;
   for (auto& r : rows_)
@@ -68,7 +71,8 @@ void Results::record(const std::string& quantity, double measured, double refere
   flush();
 }
 
-void Results::inform(const std::string& quantity, double measured, const std::string& unit, const std::string& note) {
+void Results::inform(const std::string& quantity, double measured, const std::string& unit,
+                     const std::string& note) {
   record(quantity, measured, std::numeric_limits<double>::quiet_NaN(), "", true, unit, note);
   rows_.back().informative = true;
   for (auto& r : rows_)
@@ -76,15 +80,15 @@ void Results::inform(const std::string& quantity, double measured, const std::st
   flush();
 }
 
-bool Results::check(const Reference& ref, const std::string& quantity, double measured, const std::string& tol_name,
-                    const std::string& ref_name, const std::string& unit) {
+bool Results::check(const Reference& ref, const std::string& quantity, double measured,
+                    const std::string& tol_name, const std::string& ref_name, const std::string& unit) {
   double reference = std::numeric_limits<double>::quiet_NaN();
   if (!ref_name.empty()) reference = ref.value(ref_name);
   return check_against(ref, quantity, measured, reference, tol_name, unit);
 }
 
-bool Results::check_against(const Reference& ref, const std::string& quantity, double measured, double reference,
-                            const std::string& tol_name, const std::string& unit) {
+bool Results::check_against(const Reference& ref, const std::string& quantity, double measured,
+                            double reference, const std::string& tol_name, const std::string& unit) {
   const Tolerance& tol = ref.tolerance(tol_name);
   bool pass = tol.accepts(measured, reference);
   record(quantity, measured, reference, tol.describe(), pass, unit, tol.reason);

@@ -29,8 +29,8 @@ TEST(Units, RoundTripEveryQuantity) {
   Reference ref("units");
   auto& res = Results::of("units");
   // Three unit systems: the sand-production one, a Poiseuille one, and t != 1 (forces with depth).
-  const std::vector<Units> systems = {Units(3.0984e-5, 1.6e-4, 1000.0, 1.0), Units(3.125e-5, 9.766e-5, 998.2, 1.0),
-                                      Units(1e-4, 5e-4, 1010.0, 2e-3)};
+  const std::vector<Units> systems = {Units(3.0984e-5, 1.6e-4, 1000.0, 1.0),
+                                      Units(3.125e-5, 9.766e-5, 998.2, 1.0), Units(1e-4, 5e-4, 1010.0, 2e-3)};
   const std::vector<Conversion> conv = {
       {"length", &Units::length_to_lattice, &Units::length_to_si},
       {"time", &Units::time_to_lattice, &Units::time_to_si},
@@ -97,7 +97,8 @@ TEST(Units, SandProductionSceneHasThePapersNumbers) {
   auto d = lbdem::derive(scene);
   EXPECT_NO_THROW(lbdem::check_stability(scene, d));
   ASSERT_TRUE(d.units.has_value());
-  EXPECT_TRUE(res.check(ref, "sand production dx (tau = 1, dt = 1.6e-4 s)", d.units->dx(), "sand_dx", "sand_dx", "m"));
+  EXPECT_TRUE(res.check(ref, "sand production dx (tau = 1, dt = 1.6e-4 s)", d.units->dx(), "sand_dx",
+                        "sand_dx", "m"));
   EXPECT_TRUE(res.check(ref, "lattice units per 2 mm grain", d.grain_diameter_cells, "sand_grain_cells",
                         "sand_grain_cells", "lu"));
   EXPECT_TRUE(res.check(ref, "lattice size in y", d.ny, "sand_ny", "sand_ny", "lu"));

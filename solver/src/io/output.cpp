@@ -1,10 +1,11 @@
 #include "lbdem/io/output.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace lbdem::io {
 namespace fs = std::filesystem;
@@ -64,7 +65,8 @@ void append_values(std::ostringstream& o, const double* v, size_t n) {
   o << "\n";
 }
 template <class T>
-void append_field(std::ostringstream& o, const std::string& name, int components, const std::vector<T>& values) {
+void append_field(std::ostringstream& o, const std::string& name, int components,
+                  const std::vector<T>& values) {
   const int out_comp = components == 2 ? 3 : components;  // VTK vectors have 3 components
   o << "<DataArray type=\"" << (sizeof(T) == 4 ? "Float32" : "Float64") << "\" Name=\"" << name
     << "\" NumberOfComponents=\"" << out_comp << "\" format=\"ascii\">\n";
@@ -95,7 +97,8 @@ void write_vti(const std::string& path, int nx, int ny, double dx, const std::ve
   write_file_atomically(path, o.str());
 }
 
-void write_vtp_points(const std::string& path, const std::vector<double>& xy, const std::vector<PointField>& fields) {
+void write_vtp_points(const std::string& path, const std::vector<double>& xy,
+                      const std::vector<PointField>& fields) {
   const size_t n = xy.size() / 2;
   std::ostringstream o;
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
@@ -112,11 +115,13 @@ void write_vtp_points(const std::string& path, const std::vector<double>& xy, co
 }
 
 void write_vtp_lines(const std::string& path, const std::vector<double>& xy,
-                     const std::vector<std::pair<int, int>>& lines, const std::vector<PointField>& cell_fields) {
+                     const std::vector<std::pair<int, int>>& lines,
+                     const std::vector<PointField>& cell_fields) {
   const size_t n = xy.size() / 2;
   std::ostringstream o;
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfLines=\"" << lines.size() << "\">\n<Points>\n";
+    << "<PolyData>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfLines=\"" << lines.size()
+    << "\">\n<Points>\n";
   append_field(o, "points", 2, xy);
   o << "</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const auto& [a, b] : lines) o << a << ' ' << b << '\n';

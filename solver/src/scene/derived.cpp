@@ -17,7 +17,9 @@ constexpr double kPi = 3.14159265358979323846;
 /// any Mach number the measured map covers (its lowest τ is 0.501).
 constexpr double kTauMargin = 1e-3;
 
-double disc_mass(const Material& m, double r, double thickness) { return m.density * kPi * r * r * thickness; }
+double disc_mass(const Material& m, double r, double thickness) {
+  return m.density * kPi * r * r * thickness;
+}
 
 /// Largest speed the fluid is expected to reach [m/s] (for the Mach check).
 double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
@@ -46,7 +48,8 @@ double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
     const double h = sc.domain.size[other];
     if (walled) {
       u = std::max(u, std::abs(g[axis]) * h * h / (8.0 * f.viscosity));
-      notes.push_back(std::string("u_max estimated as plane Poiseuille g H^2/(8 nu) along ") + (axis ? "y" : "x"));
+      notes.push_back(std::string("u_max estimated as plane Poiseuille g H^2/(8 nu) along ") +
+                      (axis ? "y" : "x"));
     } else {
       notes.push_back("forcing without walls across it: give fluid.expected_max_velocity for the Mach check");
     }
@@ -234,10 +237,13 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     row("lattice size", std::to_string(d.nx) + " x " + std::to_string(d.ny),
         std::string("(").append(num(double(d.nx) * d.ny / 1e6)).append(" M nodes)"));
     row("expected max velocity", num(d.expected_max_velocity), "m/s");
-    row("expected Mach number", num(d.mach), std::string("(limit ").append(num(sc.fluid->mach_limit)).append(")"));
-    row("body force (lattice)", num(d.body_acceleration_lattice[0]) + ", " + num(d.body_acceleration_lattice[1]));
+    row("expected Mach number", num(d.mach),
+        std::string("(limit ").append(num(sc.fluid->mach_limit)).append(")"));
+    row("body force (lattice)",
+        num(d.body_acceleration_lattice[0]) + ", " + num(d.body_acceleration_lattice[1]));
     const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
-    row("stability map: max stable Mach", std::isfinite(map_mach) ? num(map_mach) : std::string("tau outside the map"));
+    row("stability map: max stable Mach",
+        std::isfinite(map_mach) ? num(map_mach) : std::string("tau outside the map"));
     if (d.grain_diameter_cells > 0) row("grain diameter", num(d.grain_diameter_cells), "lattice units");
   }
   if (sc.solids) {
@@ -249,7 +255,8 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     if (d.dem_dt > 0) row("DEM time step", num(d.dem_dt), "s");
     if (d.steps_per_contact > 0) row("DEM steps per contact", num(d.steps_per_contact));
     if (d.units) row("DEM sub-steps per LBM step", std::to_string(d.dem_substeps));
-    if (d.inertial_number > 0) row("inertial number of loading", num(d.inertial_number), "(quasi-static < 1e-3)");
+    if (d.inertial_number > 0)
+      row("inertial number of loading", num(d.inertial_number), "(quasi-static < 1e-3)");
   }
   if (sc.bonds) {
     o << "bonds (contact bond)\n";

@@ -9,10 +9,14 @@ std::string Range::describe() const {
   std::ostringstream s;
   s.precision(6);
   bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) s << "in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
-  else if (has_lo) s << (lo_open ? "> " : ">= ") << lo;
-  else if (has_hi) s << (hi_open ? "< " : "<= ") << hi;
-  else s << "finite";
+  if (has_lo && has_hi)
+    s << "in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+  else if (has_lo)
+    s << (lo_open ? "> " : ">= ") << lo;
+  else if (has_hi)
+    s << (hi_open ? "< " : "<= ") << hi;
+  else
+    s << "finite";
   return s.str();
 }
 
@@ -26,9 +30,13 @@ JsonObject::JsonObject(const nlohmann::json& j, std::string path) : j_(j), path_
   if (!j_.is_object()) throw SceneError(path_.empty() ? "/" : path_, "expected an object");
 }
 
-std::string JsonObject::child_path(const std::string& key) const { return path_ + "/" + key; }
+std::string JsonObject::child_path(const std::string& key) const {
+  return path_ + "/" + key;
+}
 
-bool JsonObject::has(const std::string& key) const { return j_.contains(key) && !j_.at(key).is_null(); }
+bool JsonObject::has(const std::string& key) const {
+  return j_.contains(key) && !j_.at(key).is_null();
+}
 
 void JsonObject::fail(const std::string& key, const std::string& rule) const {
   throw SceneError(key.empty() ? (path_.empty() ? "/" : path_) : child_path(key), rule);
@@ -58,7 +66,9 @@ double JsonObject::checked_number(const nlohmann::json& v, const std::string& ke
   return x;
 }
 
-double JsonObject::number(const std::string& key, Range r) { return checked_number(field(key), key, r); }
+double JsonObject::number(const std::string& key, Range r) {
+  return checked_number(field(key), key, r);
+}
 
 double JsonObject::number_or(const std::string& key, double fallback, Range r) {
   used_.insert(key);
@@ -131,7 +141,8 @@ std::array<double, 2> JsonObject::vec2(const std::string& key, Range r) {
   std::array<double, 2> out{};
   for (int i = 0; i < 2; ++i) {
     const auto& e = v.at(i);
-    if (!e.is_number()) fail(key + "/" + std::to_string(i), std::string("expected a number, got ") + e.type_name());
+    if (!e.is_number())
+      fail(key + "/" + std::to_string(i), std::string("expected a number, got ") + e.type_name());
     out[i] = e.get<double>();
     if (!std::isfinite(out[i])) fail(key + "/" + std::to_string(i), "must be a finite number");
     if (!r.contains(out[i]))

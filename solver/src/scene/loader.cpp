@@ -45,14 +45,17 @@ FluidScene read_fluid(JsonObject o) {
   f.dt = o.optional_number("dt", Range::positive());
   const int given = int(f.dx || f.cells_x) + int(f.tau.has_value()) + int(f.dt.has_value());
   if (given != 2)
-    o.fail("tau", "give exactly two of the resolution (\"dx\" or \"cells_x\"), \"tau\" and \"dt\"; eq. (2) "
-                  "gives the third");
+    o.fail("tau",
+           "give exactly two of the resolution (\"dx\" or \"cells_x\"), \"tau\" and \"dt\"; eq. (2) "
+           "gives the third");
   if (f.tau && *f.tau <= 0.5)
     o.fail("tau", "must be > 0.5: eq. (2) gives a non-positive viscosity at tau <= 0.5 (got " +
                       std::to_string(*f.tau) + ")");
   if (auto c = o.optional_object("collision")) {
     std::string op = c->choice("operator", {"bgk", "trt", "mrt"}, "bgk");
-    f.collision = op == "bgk" ? CollisionOperator::BGK : op == "trt" ? CollisionOperator::TRT : CollisionOperator::MRT;
+    f.collision = op == "bgk"   ? CollisionOperator::BGK
+                  : op == "trt" ? CollisionOperator::TRT
+                                : CollisionOperator::MRT;
     f.trt_magic = c->number_or("magic", 3.0 / 16.0, Range::positive());
     c->finish();
   }
@@ -71,9 +74,9 @@ FluidScene read_fluid(JsonObject o) {
     bool lo = f.boundaries[2 * axis].type == FluidBoundary::Type::Periodic;
     bool hi = f.boundaries[2 * axis + 1].type == FluidBoundary::Type::Periodic;
     if (lo != hi)
-      throw SceneError(b.child_path(side_name(2 * axis + (lo ? 1 : 0))),
-                       std::string("must be periodic because ") + side_name(2 * axis + (lo ? 0 : 1)) +
-                           " is periodic");
+      throw SceneError(
+          b.child_path(side_name(2 * axis + (lo ? 1 : 0))),
+          std::string("must be periodic because ") + side_name(2 * axis + (lo ? 0 : 1)) + " is periodic");
   }
   o.finish();
   return f;
@@ -115,7 +118,8 @@ WallMotion read_motion(JsonObject o) {
   return w;
 }
 
-const Material& find_material(const SolidsScene& s, JsonObject& o, const std::string& key, const std::string& name) {
+const Material& find_material(const SolidsScene& s, JsonObject& o, const std::string& key,
+                              const std::string& name) {
   auto it = s.materials.find(name);
   if (it == s.materials.end()) o.fail(key, "unknown material \"" + name + "\" (not in /solids/materials)");
   return it->second;
@@ -131,7 +135,9 @@ void expand_generator(const Generator& g, SolidsScene& s) {
     s.particles.push_back(q);
   };
   switch (g.type) {
-    case Generator::Type::Single: add(g.position, g.velocity); break;
+    case Generator::Type::Single:
+      add(g.position, g.velocity);
+      break;
     case Generator::Type::Pair:
       add(g.position, g.velocity);
       add(g.second_position, g.velocity);
@@ -305,8 +311,8 @@ void check_geometry(const Scene& sc) {
         p.position[1] + p.radius > ly) {
       std::ostringstream m;
       m.precision(6);
-      m << "particle " << i << " at (" << p.position[0] << ", " << p.position[1] << ") with radius " << p.radius
-        << " lies outside the domain [0, " << lx << "] x [0, " << ly << "]";
+      m << "particle " << i << " at (" << p.position[0] << ", " << p.position[1] << ") with radius "
+        << p.radius << " lies outside the domain [0, " << lx << "] x [0, " << ly << "]";
       throw SceneError(i < s.particles.size() ? where : "/solids/generators", m.str());
     }
   }
@@ -367,8 +373,8 @@ Scene load_scene_json(const json& input, const std::vector<std::string>& overrid
   JsonObject root(j, "");
   sc.schema_version = int(root.integer("schema_version", 1, 1000));
   if (sc.schema_version != kSchemaVersion)
-    root.fail("schema_version", "unsupported schema version (this lbdem reads version " +
-                                    std::to_string(kSchemaVersion) + ")");
+    root.fail("schema_version",
+              "unsupported schema version (this lbdem reads version " + std::to_string(kSchemaVersion) + ")");
   sc.name = root.string_or("name", "scene");
   sc.description = root.string_or("description", "");
   sc.seed = std::uint64_t(root.integer_or("seed", 0, 0, (1LL << 53)));
@@ -398,7 +404,8 @@ Scene load_scene_json(const json& input, const std::vector<std::string>& overrid
   if (sc.bonds && sc.bonds->install == BondScene::Install::AfterStage) {
     bool found = false;
     for (const auto& st : sc.loading) found |= st.name == sc.bonds->after_stage;
-    if (!found) throw SceneError("/bonds/after_stage", "no loading stage named \"" + sc.bonds->after_stage + "\"");
+    if (!found)
+      throw SceneError("/bonds/after_stage", "no loading stage named \"" + sc.bonds->after_stage + "\"");
   }
   if (auto o = root.optional_object("output")) {
     sc.output.monitor_interval = o->number_or("monitor_interval", 0.0, Range::non_negative());
@@ -418,9 +425,11 @@ Scene load_scene_json(const json& input, const std::vector<std::string>& overrid
     sc.stop.steady_velocity_tolerance = s.optional_number("steady_velocity_tolerance", Range::positive());
     if (!sc.stop.time && !sc.stop.steps && !sc.stop.axial_strain && !sc.stop.end_of_loading &&
         !sc.stop.steady_velocity_tolerance)
-      s.fail("", "a stop condition is required: time, steps, axial_strain, end_of_loading or "
-                 "steady_velocity_tolerance");
-    if (sc.stop.end_of_loading && sc.loading.empty()) s.fail("end_of_loading", "the scene has no loading stages");
+      s.fail("",
+             "a stop condition is required: time, steps, axial_strain, end_of_loading or "
+             "steady_velocity_tolerance");
+    if (sc.stop.end_of_loading && sc.loading.empty())
+      s.fail("end_of_loading", "the scene has no loading stages");
     s.finish();
   }
   root.finish();

@@ -25,8 +25,12 @@ using Clock = std::chrono::steady_clock;
 class VtkWriter {
  public:
   VtkWriter(const std::string& dir, const Scene& scene, bool enabled)
-      : dir_(dir), scene_(scene), enabled_(enabled),
-        fluid_pvd_(dir + "/fluid.pvd"), particles_pvd_(dir + "/particles.pvd"), bonds_pvd_(dir + "/bonds.pvd") {}
+      : dir_(dir),
+        scene_(scene),
+        enabled_(enabled),
+        fluid_pvd_(dir + "/fluid.pvd"),
+        particles_pvd_(dir + "/particles.pvd"),
+        bonds_pvd_(dir + "/bonds.pvd") {}
 
   void write(const Simulation& sim, const std::string& tag) {
     if (!enabled_) return;
@@ -56,8 +60,8 @@ class VtkWriter {
       const auto& d = *sim.dem();
       const auto& p = d.particles();
       std::vector<double> xy(2 * p.size());
-      io::PointField radius{"radius_m", 1, p.radius}, vel{"velocity_m_s", 2, {}}, omega{"angular_velocity", 1, p.omega},
-          force{"force_N", 2, {}}, breaks{"broken_bonds", 1, {}};
+      io::PointField radius{"radius_m", 1, p.radius}, vel{"velocity_m_s", 2, {}},
+          omega{"angular_velocity", 1, p.omega}, force{"force_N", 2, {}}, breaks{"broken_bonds", 1, {}};
       vel.values.resize(2 * p.size());
       force.values.resize(2 * p.size());
       breaks.values.assign(p.size(), 0.0);
@@ -98,15 +102,19 @@ class VtkWriter {
 
 std::string format_duration(double s) {
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
-  else if (s >= 60) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
-  else std::snprintf(buf, sizeof buf, "%.1fs", s);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), int(std::fmod(s, 3600) / 60));
+  else if (s >= 60)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(std::fmod(s, 60)));
+  else
+    std::snprintf(buf, sizeof buf, "%.1fs", s);
   return buf;
 }
 
 nlohmann::json timers_json(const Timers& t) {
-  return {{"fluid_s", t.fluid}, {"mapping_s", t.mapping}, {"hydrodynamics_s", t.hydrodynamics},
-          {"dem_s", t.dem}, {"loading_s", t.loading}, {"monitors_s", t.monitors}, {"output_s", t.output}};
+  return {{"fluid_s", t.fluid},  {"mapping_s", t.mapping}, {"hydrodynamics_s", t.hydrodynamics},
+          {"dem_s", t.dem},      {"loading_s", t.loading}, {"monitors_s", t.monitors},
+          {"output_s", t.output}};
 }
 
 }  // namespace
@@ -154,12 +162,13 @@ int run_scene(const Scene& scene, const RunOptions& options) {
           last_progress = now;
           const double wall = std::chrono::duration<double>(now - t0).count();
           const double mlups = nodes * double(sim.steps()) / wall / 1e6;
-          std::string eta = expected > 0 ? format_duration(wall * double(expected - sim.steps()) / double(sim.steps()))
-                                         : std::string("?");
+          std::string eta = expected > 0
+                                ? format_duration(wall * double(expected - sim.steps()) / double(sim.steps()))
+                                : std::string("?");
           const std::string rate = nodes > 0 ? "  " + std::to_string(int(mlups)) + " MLUPS" : std::string();
           const std::string stage = scene.loading.empty() ? std::string() : "  stage " + sim.stage_name();
-          std::fprintf(stderr, "\rstep %lld  t = %.6g s%s%s  ETA %s   ", static_cast<long long>(sim.steps()), sim.time(),
-                       rate.c_str(), stage.c_str(), eta.c_str());
+          std::fprintf(stderr, "\rstep %lld  t = %.6g s%s%s  ETA %s   ", static_cast<long long>(sim.steps()),
+                       sim.time(), rate.c_str(), stage.c_str(), eta.c_str());
           std::fflush(stderr);
         }
       }
@@ -186,27 +195,33 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   summary["threads"] = omp_get_max_threads();
   summary["timers"] = timers_json(sim.timers());
   if (sim.has_fluid()) {
-    summary["fluid"] = {{"nx", sim.fluid()->nx()}, {"ny", sim.fluid()->ny()},
+    summary["fluid"] = {{"nx", sim.fluid()->nx()},
+                        {"ny", sim.fluid()->ny()},
                         {"fluid_nodes", sim.fluid()->fluid_node_count()},
                         {"mlups", nodes * double(sim.steps()) / std::max(sim.timers().fluid, 1e-12) / 1e6},
-                        {"dx_m", sim.derived().units->dx()}, {"dt_s", sim.derived().units->dt()},
+                        {"dx_m", sim.derived().units->dx()},
+                        {"dt_s", sim.derived().units->dt()},
                         {"tau", sim.derived().tau}};
   }
   if (sim.has_dem()) {
     auto b = sim.dem()->breaks();
-    summary["dem"] = {{"particles", sim.dem()->size()}, {"dt_s", sim.dem()->dt()},
+    summary["dem"] = {{"particles", sim.dem()->size()},
+                      {"dt_s", sim.dem()->dt()},
                       {"substeps", sim.derived().dem_substeps},
                       {"particle_steps_per_s", double(sim.dem()->size()) * double(sim.dem()->step_count()) /
-                                                    std::max(sim.timers().dem, 1e-12)},
+                                                   std::max(sim.timers().dem, 1e-12)},
                       {"inertial_number", sim.derived().inertial_number}};
     if (scene.bonds)
-      summary["bonds"] = {{"remaining", sim.dem()->bond_count()}, {"breaks_total", b.total},
-                          {"breaks_tension", b.tension}, {"breaks_shear", b.shear}};
+      summary["bonds"] = {{"remaining", sim.dem()->bond_count()},
+                          {"breaks_total", b.total},
+                          {"breaks_tension", b.tension},
+                          {"breaks_shear", b.shear}};
   }
   auto last = sim.monitor_row();
   nlohmann::json final_monitors;
   for (std::size_t i = 0; i < last.names.size(); ++i)
-    final_monitors[last.names[i]] = std::isfinite(last.values[i]) ? nlohmann::json(last.values[i]) : nlohmann::json();
+    final_monitors[last.names[i]] =
+        std::isfinite(last.values[i]) ? nlohmann::json(last.values[i]) : nlohmann::json();
   summary["final"] = final_monitors;
   io::write_json_atomically(dir + "/summary.json", summary);
   if (code != kExitOk) {

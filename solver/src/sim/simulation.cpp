@@ -10,7 +10,9 @@ namespace lbdem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Runs `fn` and adds its wall time to `acc`.
@@ -28,9 +30,10 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), derived_(derive(scen
   if (scene_.fluid && scene_.solids && (!scene_.solids->particles.empty() || !scene_.solids->walls.empty()))
     // The coupling schemes (SPEC.md §1.4) are a capability of their own; until they land a
     // coupled scene is refused rather than run uncoupled.
-    throw SceneError("/coupling", "fluid-solid coupling is not available in this build of lbdem; a scene may "
-                                  "have \"fluid\" or \"solids\" but not both yet (lbdem check still derives its "
-                                  "parameters)");
+    throw SceneError("/coupling",
+                     "fluid-solid coupling is not available in this build of lbdem; a scene may "
+                     "have \"fluid\" or \"solids\" but not both yet (lbdem check still derives its "
+                     "parameters)");
   if (scene_.fluid) {
     fluid_ = std::make_unique<lbm::Fluid>(
         lbm::fluid_params_from_scene(*scene_.fluid, *derived_.units, derived_.nx, derived_.ny));
@@ -50,11 +53,14 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), derived_(derive(scen
     }
     if (scene_.bonds) {
       dem_->set_bond_strength({scene_.bonds->normal_strength, scene_.bonds->shear_strength});
-      if (scene_.bonds->install == BondScene::Install::AtStart) dem_->install_bonds(scene_.bonds->gap_tolerance);
+      if (scene_.bonds->install == BondScene::Install::AtStart)
+        dem_->install_bonds(scene_.bonds->gap_tolerance);
     }
   }
-  if (!scene_.loading.empty()) begin_stage(0);
-  else loading_over_ = true;
+  if (!scene_.loading.empty())
+    begin_stage(0);
+  else
+    loading_over_ = true;
 }
 
 std::string Simulation::stage_name() const {
@@ -181,7 +187,8 @@ void Simulation::loading_phase() {
       const auto& wall = dem_->wall(w);
       if (wall.motion.type != WallMotion::Type::Servo) continue;
       ++servos;
-      within &= std::abs(wall.stress - wall.motion.target_stress) <= *st.stress_tolerance * wall.motion.target_stress;
+      within &= std::abs(wall.stress - wall.motion.target_stress) <=
+                *st.stress_tolerance * wall.motion.target_stress;
     }
     if (servos > 0 && within) {
       if (settled_since_ < 0) settled_since_ = time_;
@@ -191,14 +198,16 @@ void Simulation::loading_phase() {
     }
   }
   if (!done && st.max_duration > 0 && elapsed > st.max_duration)
-    throw NumericalError(steps_, "loading stage \"" + st.name + "\"",
-                         "end condition not reached within max_duration = " + std::to_string(st.max_duration) + " s");
+    throw NumericalError(
+        steps_, "loading stage \"" + st.name + "\"",
+        "end condition not reached within max_duration = " + std::to_string(st.max_duration) + " s");
   if (done) end_stage();
 }
 
 void Simulation::end_stage() {
   const auto& st = scene_.loading[stage_];
-  if (scene_.bonds && scene_.bonds->install == BondScene::Install::AfterStage && scene_.bonds->after_stage == st.name)
+  if (scene_.bonds && scene_.bonds->install == BondScene::Install::AfterStage &&
+      scene_.bonds->after_stage == st.name)
     dem_->install_bonds(scene_.bonds->gap_tolerance);
   if (stage_ + 1 < scene_.loading.size()) {
     begin_stage(stage_ + 1);
@@ -268,7 +277,8 @@ MonitorRow Simulation::monitor_row() const {
       add("sigma_xx_Pa", sxx);
       add("sigma_yy_Pa", syy);
       add("q_Pa", syy - sxx);
-      for (std::size_t w = 0; w < dem_->wall_count(); ++w) add("stress_" + dem_->wall(w).name + "_Pa", dem_->wall(w).stress);
+      for (std::size_t w = 0; w < dem_->wall_count(); ++w)
+        add("stress_" + dem_->wall(w).name + "_Pa", dem_->wall(w).stress);
     }
   }
   return r;

@@ -29,8 +29,8 @@ class SceneError : public std::runtime_error {
 class NumericalError : public std::runtime_error {
  public:
   NumericalError(std::int64_t step, std::string place, std::string quantity)
-      : std::runtime_error("numerical failure at step " + std::to_string(step) + ", " + place +
-                           ": " + quantity),
+      : std::runtime_error("numerical failure at step " + std::to_string(step) + ", " + place + ": " +
+                           quantity),
         step_(step),
         place_(std::move(place)),
         quantity_(std::move(quantity)) {}

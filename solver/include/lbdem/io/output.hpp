@@ -4,11 +4,10 @@
 // readable by ParaView: VTI for lattice fields, VTP for discs and bonds, PVD as the time index.
 #include <cstdint>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace lbdem::io {
 
@@ -47,10 +46,12 @@ struct PointField {
 };
 
 /// PolyData (.vtp) of points (discs: use a "radius" field and ParaView's Glyph filter).
-void write_vtp_points(const std::string& path, const std::vector<double>& xy, const std::vector<PointField>& fields);
+void write_vtp_points(const std::string& path, const std::vector<double>& xy,
+                      const std::vector<PointField>& fields);
 /// PolyData (.vtp) of line segments (bonds) between point pairs.
 void write_vtp_lines(const std::string& path, const std::vector<double>& xy,
-                     const std::vector<std::pair<int, int>>& lines, const std::vector<PointField>& cell_fields);
+                     const std::vector<std::pair<int, int>>& lines,
+                     const std::vector<PointField>& cell_fields);
 
 /// A ParaView collection (.pvd) listing (time, file) pairs; rewritten atomically on each add.
 class PvdIndex {

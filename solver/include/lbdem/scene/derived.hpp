@@ -13,12 +13,12 @@ namespace lbdem {
 struct DerivedParameters {
   // fluid (present when the scene has a fluid)
   std::optional<Units> units;
-  double tau = 0.0;                // relaxation time (BGK; TRT: τ⁺)
-  double nu_lattice = 0.0;         // lattice viscosity (τ − ½)/3
-  int nx = 0, ny = 0;              // lattice size
+  double tau = 0.0;                    // relaxation time (BGK; TRT: τ⁺)
+  double nu_lattice = 0.0;             // lattice viscosity (τ − ½)/3
+  int nx = 0, ny = 0;                  // lattice size
   double expected_max_velocity = 0.0;  // [m/s]
-  double mach = 0.0;               // u_max / c_s
-  double reynolds = 0.0;           // u_max · L / ν with L the grain diameter (or channel width)
+  double mach = 0.0;                   // u_max / c_s
+  double reynolds = 0.0;               // u_max · L / ν with L the grain diameter (or channel width)
   double body_acceleration_lattice[2] = {0.0, 0.0};
   double grain_diameter_cells = 0.0;  // largest grain, in lattice units
   // solids

@@ -2,12 +2,11 @@
 // Strict reading of a JSON object: every access knows its JSON path, every violation is a
 // SceneError naming the path and the rule, and keys nobody read are rejected as unknown.
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "lbdem/core/error.hpp"
 
@@ -44,9 +43,11 @@ class JsonObject {
   std::string string(const std::string& key);
   std::string string_or(const std::string& key, const std::string& fallback);
   /// A string that must be one of `allowed`.
-  std::string choice(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback = "");
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed,
+                     const std::string& fallback = "");
   std::array<double, 2> vec2(const std::string& key, Range r = Range::any());
-  std::array<double, 2> vec2_or(const std::string& key, std::array<double, 2> fallback, Range r = Range::any());
+  std::array<double, 2> vec2_or(const std::string& key, std::array<double, 2> fallback,
+                                Range r = Range::any());
   JsonObject object(const std::string& key);
   std::optional<JsonObject> optional_object(const std::string& key);
   /// An array of objects (may be absent → empty).

@@ -8,11 +8,10 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace lbdem {
 
@@ -33,8 +32,8 @@ struct FluidBoundary {
 };
 
 struct FluidScene {
-  double density = 1000.0;    // [kg/m^3] reference density ρ0
-  double viscosity = 1e-6;    // [m^2/s] kinematic viscosity ν
+  double density = 1000.0;  // [kg/m^3] reference density ρ0
+  double viscosity = 1e-6;  // [m^2/s] kinematic viscosity ν
   // Resolution: exactly one of dx [m] / cells_x (cells across the domain in x) ...
   std::optional<double> dx;
   std::optional<int> cells_x;
@@ -44,8 +43,8 @@ struct FluidScene {
   CollisionOperator collision = CollisionOperator::BGK;
   double trt_magic = 3.0 / 16.0;  // Λ = (τ⁺ − ½)(τ⁻ − ½)
   Precision precision = Precision::Double;
-  Vec2 body_acceleration{0.0, 0.0};  // [m/s^2] body force per unit mass (Guo forcing)
-  Vec2 pressure_gradient{0.0, 0.0};  // [Pa/m] dp/dx applied as an equivalent body force −∇p/ρ0
+  Vec2 body_acceleration{0.0, 0.0};           // [m/s^2] body force per unit mass (Guo forcing)
+  Vec2 pressure_gradient{0.0, 0.0};           // [Pa/m] dp/dx applied as an equivalent body force −∇p/ρ0
   std::array<FluidBoundary, 4> boundaries{};  // x_min, x_max, y_min, y_max
   Vec2 initial_velocity{0.0, 0.0};            // [m/s]
   /// Expected maximum velocity [m/s] for the Mach check; 0 = estimate from forcing/boundaries.
@@ -77,9 +76,9 @@ struct Material {
 
 struct Particle {
   std::string material;
-  Vec2 position{0.0, 0.0};  // [m]
-  double radius = 0.0;      // [m]
-  Vec2 velocity{0.0, 0.0};  // [m/s]
+  Vec2 position{0.0, 0.0};        // [m]
+  double radius = 0.0;            // [m]
+  Vec2 velocity{0.0, 0.0};        // [m/s]
   double angular_velocity = 0.0;  // [rad/s]
   bool fixed = false;
 };
@@ -98,7 +97,7 @@ struct Generator {
   Vec2 origin{0.0, 0.0};
   int columns = 0;
   int rows = 0;
-  double spacing = 0.0;  // centre distance; 0 = 2r (touching)
+  double spacing = 0.0;     // centre distance; 0 = 2r (touching)
   bool equal_rows = false;  // odd rows hold `columns` discs too (else columns − 1)
   // optional circular cavity: discs whose centre lies within cavity_radius + r... are removed
   std::optional<Vec2> cavity_center;
@@ -125,15 +124,15 @@ struct Wall {
 
 struct SolidsScene {
   std::map<std::string, Material> materials;
-  std::vector<Particle> particles;   // explicit list
-  std::vector<Generator> generators; // expanded into `particles` by the loader (after the list)
+  std::vector<Particle> particles;    // explicit list
+  std::vector<Generator> generators;  // expanded into `particles` by the loader (after the list)
   std::vector<Wall> walls;
   Vec2 gravity{0.0, 0.0};  // [m/s^2]
   // DEM step: exactly one of dt [s] or substeps per LBM step (coupled scenes); DEM-only
   // scenes need dt.
   std::optional<double> dt;
   std::optional<int> substeps;
-  double neighbour_skin = 0.0;  // [m] Verlet skin; 0 = 0.1 × smallest radius
+  double neighbour_skin = 0.0;     // [m] Verlet skin; 0 = 0.1 × smallest radius
   double max_overlap_ratio = 0.2;  // numerical failure when overlap > ratio × smaller radius
   /// Short-range repulsion for DKT (Glowinski/Wan–Turek, SPEC.md §4), 0 = off.
   double repulsion_range = 0.0;      // ρ [m]
@@ -172,19 +171,19 @@ struct LoadingStage {
 
 // ---------------------------------------------------------------- monitors, outputs, stop
 struct OutputScene {
-  double monitor_interval = 0.0;  // [s] CSV row interval; 0 = every step
-  double vtk_interval = 0.0;      // [s] 0 = only the final state
-  bool write_fluid = true;        // VTI of ρ, u (if fluid)
-  bool write_particles = true;    // VTP of discs (if solids)
-  bool write_bonds = true;        // VTP of bonds (if bonds)
-  double progress_interval = 1.0; // [s of wall time] between progress lines on a terminal
+  double monitor_interval = 0.0;   // [s] CSV row interval; 0 = every step
+  double vtk_interval = 0.0;       // [s] 0 = only the final state
+  bool write_fluid = true;         // VTI of ρ, u (if fluid)
+  bool write_particles = true;     // VTP of discs (if solids)
+  bool write_bonds = true;         // VTP of bonds (if bonds)
+  double progress_interval = 1.0;  // [s of wall time] between progress lines on a terminal
 };
 
 struct StopScene {
-  std::optional<double> time;          // [s] simulated
-  std::optional<std::int64_t> steps;   // LBM steps (or DEM steps for DEM-only scenes)
-  std::optional<double> axial_strain;  // |ε_yy|
-  bool end_of_loading = false;         // stop when the last loading stage ends
+  std::optional<double> time;                       // [s] simulated
+  std::optional<std::int64_t> steps;                // LBM steps (or DEM steps for DEM-only scenes)
+  std::optional<double> axial_strain;               // |ε_yy|
+  bool end_of_loading = false;                      // stop when the last loading stage ends
   std::optional<double> steady_velocity_tolerance;  // fluid: relative change of max |u| per step
 };
 
