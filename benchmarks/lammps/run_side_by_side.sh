@@ -5,6 +5,12 @@
 # repetitions) and the ratios.
 #
 # usage: benchmarks/lammps/run_side_by_side.sh [build_dir]   (env: REPS=3)
+#
+# Both codes run on the same machine in the same run, so the 1-core ratio survives a moderate
+# background load. The 1 → 2 thread speedup does not: with another busy process on a 2-core
+# machine, every thread barrier waits for a time slice (and spinning waiters burn the partner's
+# slice). The script prints the load average; measure speedups on an idle machine, or compare
+# with OMP_WAIT_POLICY=passive.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -26,6 +32,7 @@ py=/usr/bin/python3; [ -x "$py" ] || py=python3
 
 # name columns rows(of discs) LAMMPS-steps
 sizes=("624 24 26 20000" "10000 100 100 1500" "40000 200 200 400")
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)  (OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-default})"
 printf '%-7s %14s %14s %8s %14s %8s %10s %10s\n' N LAMMPS_1core lbdem_1thr ratio lbdem_2thr speedup c/disc_L c/disc_us
 for entry in "${sizes[@]}"; do
   read -r n cols rows steps <<<"$entry"
@@ -68,5 +75,6 @@ n, l, o1, o2, cl, co = sys.argv[1], *map(float, sys.argv[2:])
 print(f"{n:<7} {l:14.4g} {o1:14.4g} {o1/l:8.2f} {o2:14.4g} {o2/o1:8.2f} {cl:10.2f} {co:10.2f}")
 PY
 done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "rates in particle-steps/s, medians of $reps repetitions; ratio = lbdem 1 thread / LAMMPS 1 core;"
 echo "speedup = lbdem 2 threads / 1 thread; c/disc = contacts per disc at the end (LAMMPS contact/atom)."
