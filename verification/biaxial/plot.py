@@ -141,7 +141,7 @@ def convergence(src, out):
                 ax.plot(e, v, lw=1, label=k.replace("q_Pa ", ""))
         ax.set_xlabel("axial strain [%]")
         ax.set_ylabel("q [Pa]")
-        ax.set_title("Rn = 0.039 N, halving the loading " + ("velocity" if what == "velocity" else "time step δt"),
+        ax.set_title("Rn = 0.039 N, halving the " + ("loading velocity" if what == "velocity" else "time step δt (servo gain G fixed)"),
                      fontsize=9)
         ax.legend(fontsize=7)
     fig.tight_layout()

@@ -18,6 +18,7 @@
 // (≈ 1 % of a step's worth of strain late at most), so runs at different loading velocities
 // and time steps are compared on the same strain grid.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -220,13 +221,16 @@ Analysis report_run(const BiaxialRun& r, const std::string& tier, bool paper_cla
   EXPECT_TRUE(res.check(ref(), tag + "softening after the peak, 1 − q_min/q_peak within the window", a.softening,
                         "softening"));
   EXPECT_TRUE(res.check(ref(), tag + "max |σxx − 111 Pa| / 111 Pa during compression", a.confining_deviation,
-                        "confining_stress"));
+                        "confining_stress"))
+      << "largest excursion during the dynamic post-peak collapse (proportional servo lag v/G); meta.json notes";
   res.inform(tag + "max |σxx − 111 Pa| / 111 Pa up to the peak", a.confining_deviation_prepeak);
   EXPECT_TRUE(res.check(ref(), tag + "inertial number γ̇ d / √(σxx/ρs)", a.inertial_number, "inertial_number"));
   const bool window_all = res.check_against(ref(), tag + "|ε(busiest break bin) − ε(peak q)|, all breaks",
                                             std::abs(a.break_rate_peak_strain - a.strain_peak), 0.0,
                                             "break_rate_window");
-  if (paper_claims) EXPECT_TRUE(window_all);
+  if (paper_claims)
+    EXPECT_TRUE(window_all) << "paper claim (issue 5 point 2) not reproduced: the busiest break bin is the pre-peak "
+                               "burst of μFn shear failures; reference-data/biaxial/meta.json notes, disagreement 1";
   // Mechanism of the disagreement: a busiest bin before the peak is the burst of shear failures
   // of the inclined contacts on the μFn branch of eq. 15 (meta.json notes).
   if (a.break_rate_peak_strain < a.strain_peak - ref().tolerance("break_rate_window").value)
@@ -309,7 +313,9 @@ void check_strength_ordering(const std::vector<BiaxialRun>& runs, const std::vec
   res.inform(tier + ": strain of the largest inversion", worst_strain);
   const bool ordered = res.check(ref(), tier + ": strain points where a stronger bond has more breaks than a weaker one",
                                  double(violations), "break_ordering_violations");
-  if (paper_claims) EXPECT_TRUE(ordered);
+  if (paper_claims)
+    EXPECT_TRUE(ordered) << "paper claim (issue 5 point 2) not reproduced at every strain: ties on the common μFn "
+                            "branch; reference-data/biaxial/meta.json notes, disagreement 2";
   // Mechanism of the inversions: ties broken by the dynamics on the common μFn branch, small
   // against the bonds installed (meta.json notes).
   EXPECT_TRUE(res.check(ref(), tier + ": largest inversion of the break ordering / bonds installed", worst,
@@ -473,7 +479,13 @@ TEST(BiaxialQuick, LbdemRunWritesBreaksToVtp) {
 
 // ================================================================================== full tier
 
+/// 600 discs: the DEM loops are parallel above 512 particles, and on the shared 2-core machine
+/// the parallel regions cost more than they save (measured 3 s per run on one thread, 45–65 s
+/// on two at load 5). Results are bitwise independent of the thread count (dem_threads).
+void one_thread() { omp_set_num_threads(1); }
+
 TEST(BiaxialFull, TableOneStrengthStudy) {
+  one_thread();
   const std::vector<std::string> scenes{"biaxial_0078", "biaxial_039", "biaxial_078"};
   std::vector<BiaxialRun> runs;
   std::vector<Analysis> an;
@@ -617,6 +629,7 @@ void convergence_study(const std::string& what, const std::vector<std::string>& 
 }
 
 TEST(BiaxialFull, ConvergenceInLoadingVelocity) {
+  one_thread();
   const auto sc = lbdem::load_scene_file(scene_path("biaxial_039"));
   const double v = sc.loading.at(1).walls.at("top").velocity;
   std::vector<std::vector<std::string>> overrides;
@@ -630,6 +643,7 @@ TEST(BiaxialFull, ConvergenceInLoadingVelocity) {
 }
 
 TEST(BiaxialFull, ConvergenceInTimeStep) {
+  one_thread();
   const auto sc = lbdem::load_scene_file(scene_path("biaxial_039"));
   const double dt = *sc.solids->dt;
   std::vector<std::vector<std::string>> overrides;
