@@ -212,6 +212,12 @@ Analysis report_run(const BiaxialRun& r, const std::string& tier, bool paper_cla
   auto& res = results();
   res.inform(tag + "bonds installed after consolidation", double(r.bonds_installed));
   res.inform(tag + "consolidation time", r.consolidation_time, "s");
+  // The isotropic state the bonds are installed in (paper §4.1); the servo once never got there
+  // (meta.json notes: the dashpot loop of the servo).
+  EXPECT_TRUE(res.check_against(ref(), tag + "σxx when the bonds are installed", r.sxx_installed,
+                                ref().value("confining_stress"), "consolidation_stress", "Pa"));
+  EXPECT_TRUE(res.check_against(ref(), tag + "σyy when the bonds are installed", r.syy_installed,
+                                ref().value("confining_stress"), "consolidation_stress", "Pa"));
   res.inform(tag + "peak q", a.q_peak, "Pa");
   res.inform(tag + "axial strain at peak q", a.strain_peak);
   res.inform(tag + "breaks at the end (total / tension / shear)", double(r.rows.back().breaks), "",
