@@ -93,7 +93,8 @@ struct DemMonitors {
   double elastic = 0.0;                // [J] Σ ½ kn α² + ½ ks η² over contacts and wall contacts
   double gravitational = 0.0;          // [J] −Σ m g·x (zero at the origin)
   double dissipated = 0.0;             // [J] cumulative, dashpots and slip
-  double external_work = 0.0;          // [J] cumulative work of external forces and moving walls
+  double external_work = 0.0;          // [J] cumulative work of moving walls on the discs (the
+                                       //     coupling accounts for the hydrodynamic work)
   int contacts = 0;                    // particle–particle contacts (α > 0 or bonded)
   int wall_contacts = 0;
   int bonds = 0;
