@@ -6,6 +6,8 @@
 // 8 B written per double, so copy bandwidth is counted as (read + written) bytes per second,
 // the same way the update's 144 B are.
 //
+// The copy is measured again right before every kernel run (best of 3), so the fraction compares
+// kernel and copy under the same conditions.
 // Counters per kernel run: MLUPS (fluid node updates per µs), bytes_per_second (MLUPS × bytes
 // per update), roofline_fraction (MLUPS / roofline MLUPS), roofline_mlups.
 // The 50 %-solid lattice is a checkerboard of 64 × 64 solid squares: its MLUPS count fluid
@@ -39,16 +41,16 @@ struct CopyBandwidth {
   double best() const { return std::max(ordinary, nontemporal); }
 };
 
-/// Best of several copies of a 1 GiB array (far beyond the last-level cache) on `threads`.
-CopyBandwidth measure_copy(int threads) {
-  const std::size_t n = std::size_t(1) << 27;  // doubles: 1 GiB per array
+/// Best of several copies of a 256 MiB array (far beyond the last-level cache) on `threads`.
+CopyBandwidth measure_copy(int threads, int repetitions = 5) {
+  const std::size_t n = std::size_t(1) << 25;  // doubles: 256 MiB per array
   auto* src = static_cast<double*>(std::aligned_alloc(64, n * sizeof(double)));
   auto* dst = static_cast<double*>(std::aligned_alloc(64, n * sizeof(double)));
   omp_set_num_threads(threads);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) src[i] = 1.0 + double(i & 7), dst[i] = 0.0;
   CopyBandwidth bw;
-  for (int rep = 0; rep < 5; ++rep) {
+  for (int rep = 0; rep < repetitions; ++rep) {
     auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) dst[i] = src[i];
@@ -101,7 +103,9 @@ void BM_LbmKernel(benchmark::State& state) {
   const Precision precision = state.range(2) == 0 ? Precision::Double : Precision::Float;
   const CollisionOperator op = state.range(3) == 0 ? CollisionOperator::BGK : CollisionOperator::TRT;
   const bool half_solid = state.range(4) != 0;
-  const double roofline_mlups = copy_bandwidth(threads).best() / bytes_per_update(precision) / 1e6;
+  // The roofline is measured again right before each run: the machine's two cores are shared,
+  // and a fraction of a roofline measured minutes earlier under another load means nothing.
+  const double roofline_mlups = measure_copy(threads, 3).best() / bytes_per_update(precision) / 1e6;
 
   omp_set_num_threads(threads);
   FluidParams p;

@@ -54,13 +54,25 @@ struct BGK {
   inline void collide(T (&g)[d2q9::Q]) const {
     const NodeMoments<T> m = node_moments(g, half_fx, half_fy);
     const T u_dot_f = m.ux * force_x + m.uy * force_y;
-    #pragma GCC unroll 9
-    for (int i = 0; i < d2q9::Q; ++i) {
+    const T uu15 = T(1.5) * (m.ux * m.ux + m.uy * m.uy);
+    // Rest population, then the pairs (i, ī = i + 4): eq. (4) and Guo's source split into the
+    // parts even and odd in e_i, which a pair shares (half the arithmetic of a plain loop).
+    {
+      const T geq0 = T(d2q9::w[0]) * (m.drho - m.rho * uu15);
+      g[0] = g[0] - omega * (g[0] - geq0) + source_factor * (T(d2q9::w[0]) * T(-3) * u_dot_f);
+    }
+#pragma GCC unroll 4
+    for (int i = 1; i <= 4; ++i) {
+      const int o = i + 4;
+      const T wi = T(d2q9::w[i]);
       const T eu = T(d2q9::ex[i]) * m.ux + T(d2q9::ey[i]) * m.uy;
       const T ef = T(d2q9::ex[i]) * force_x + T(d2q9::ey[i]) * force_y;
-      const T geq = d2q9::equilibrium_deviation<T>(i, m.drho, m.ux, m.uy);
-      const T source = T(d2q9::w[i]) * (T(3) * (ef - u_dot_f) + T(9) * eu * ef);
-      g[i] = g[i] - omega * (g[i] - geq) + source_factor * source;
+      const T geq_even = wi * (m.drho + m.rho * (T(4.5) * eu * eu - uu15));
+      const T geq_odd = wi * m.rho * T(3) * eu;
+      const T source_even = source_factor * (wi * (T(9) * eu * ef - T(3) * u_dot_f));
+      const T source_odd = source_factor * (wi * T(3) * ef);
+      g[i] = g[i] - omega * (g[i] - (geq_even + geq_odd)) + (source_even + source_odd);
+      g[o] = g[o] - omega * (g[o] - (geq_even - geq_odd)) + (source_even - source_odd);
     }
   }
 };
