@@ -83,8 +83,8 @@ void Simulation::fluid_phase() {
 void Simulation::dem_phase() {
   if (!dem_) return;
   // DEM sub-steps per LBM step (SPEC.md §1.4); one DEM step per Simulation step without fluid.
-  const int substeps = fluid_ ? derived_.dem_substeps : 1;
-  for (int s = 0; s < substeps; ++s) dem_->step();
+  // run(n) is bitwise equal to n × step() and saves a sweep and a barrier per step.
+  dem_->run(fluid_ ? derived_.dem_substeps : 1);
 }
 
 void Simulation::health_phase() {
