@@ -135,7 +135,7 @@ def main():
         for r in rows:
             unit = f" {r['unit']}" if r.get("unit") else ""
             if r.get("informative"):
-                verdict = "info"
+                verdict = "info" if r.get("pass", True) else "info (outside tolerance, not asserted)"
             else:
                 total += 1
                 passed += 1 if r.get("pass") else 0

@@ -231,9 +231,11 @@ Analysis report_run(const BiaxialRun& r, const std::string& tier, bool paper_cla
       << "largest excursion during the dynamic post-peak collapse (proportional servo lag v/G); meta.json notes";
   res.inform(tag + "max |σxx − 111 Pa| / 111 Pa up to the peak", a.confining_deviation_prepeak);
   EXPECT_TRUE(res.check(ref(), tag + "inertial number γ̇ d / √(σxx/ρs)", a.inertial_number, "inertial_number"));
-  const bool window_all = res.check_against(ref(), tag + "|ε(busiest break bin) − ε(peak q)|, all breaks",
-                                            std::abs(a.break_rate_peak_strain - a.strain_peak), 0.0,
-                                            "break_rate_window");
+  // The quick tier reports this paper claim; the full tier asserts it (meta.json, disagreement 1).
+  const std::string window_name = tag + "|ε(busiest break bin) − ε(peak q)|, all breaks";
+  const double window = std::abs(a.break_rate_peak_strain - a.strain_peak);
+  const bool window_all = paper_claims ? res.check_against(ref(), window_name, window, 0.0, "break_rate_window")
+                                       : res.compare(ref(), window_name, window, 0.0, "break_rate_window");
   if (paper_claims)
     EXPECT_TRUE(window_all) << "paper claim (issue 5 point 2) not reproduced: the busiest break bin is the pre-peak "
                                "burst of μFn shear failures; reference-data/biaxial/meta.json notes, disagreement 1";
@@ -317,8 +319,11 @@ void check_strength_ordering(const std::vector<BiaxialRun>& runs, const std::vec
   }
   res.inform(tier + ": strain points compared for the break ordering", double(points));
   res.inform(tier + ": strain of the largest inversion", worst_strain);
-  const bool ordered = res.check(ref(), tier + ": strain points where a stronger bond has more breaks than a weaker one",
-                                 double(violations), "break_ordering_violations");
+  // The quick tier reports this paper claim; the full tier asserts it (meta.json, disagreement 2).
+  const std::string ordered_name = tier + ": strain points where a stronger bond has more breaks than a weaker one";
+  const bool ordered = paper_claims ? res.check(ref(), ordered_name, double(violations), "break_ordering_violations")
+                                    : res.compare(ref(), ordered_name, double(violations), 0.0,
+                                                  "break_ordering_violations");
   if (paper_claims)
     EXPECT_TRUE(ordered) << "paper claim (issue 5 point 2) not reproduced at every strain: ties on the common μFn "
                             "branch; reference-data/biaxial/meta.json notes, disagreement 2";

@@ -95,6 +95,17 @@ bool Results::check_against(const Reference& ref, const std::string& quantity, d
   return pass;
 }
 
+bool Results::compare(const Reference& ref, const std::string& quantity, double measured, double reference,
+                      const std::string& tol_name, const std::string& unit) {
+  const Tolerance& tol = ref.tolerance(tol_name);
+  const bool pass = tol.accepts(measured, reference);
+  record(quantity, measured, reference, tol.describe(), pass, unit, "not asserted in this tier: " + tol.reason);
+  for (auto& r : rows_)
+    if (r.quantity == quantity) r.informative = true;
+  flush();
+  return pass;
+}
+
 void Results::series(const std::string& name, const std::vector<std::string>& header,
                      const std::vector<std::vector<double>>& columns) {
   std::string text;

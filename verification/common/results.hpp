@@ -31,6 +31,12 @@ class Results {
   /// Check against an explicit reference value computed by the test (e.g. an analytic formula).
   bool check_against(const Reference& ref, const std::string& quantity, double measured, double reference,
                      const std::string& tol_name, const std::string& unit = "");
+  /// Compare like check_against, but record the row as informative: the comparison is shown
+  /// (with "not asserted" and the tolerance's reason) and not counted as a pass or a failure.
+  /// For a reference claim that a tier reports but does not assert (e.g. a known, explained
+  /// disagreement that a slower tier asserts).
+  bool compare(const Reference& ref, const std::string& quantity, double measured, double reference,
+               const std::string& tol_name, const std::string& unit = "");
   /// Write a CSV series (header names, column-major data) to <case>/<name>.csv.
   void series(const std::string& name, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& columns);
