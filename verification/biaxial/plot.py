@@ -5,8 +5,9 @@ import math
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
+
 import matplotlib.pyplot as plt
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
@@ -14,11 +15,6 @@ from matplotlib.patches import Circle
 STRENGTHS = [("0078", "Rn = Rt = 0.0078 N"), ("039", "Rn = Rt = 0.039 N"), ("078", "Rn = Rt = 0.078 N")]
 
 
-def read(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    return {h: [float(r[i]) for r in data] for i, h in enumerate(head)}
 
 
 def curves(src, prefix, keys):

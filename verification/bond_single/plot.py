@@ -4,16 +4,12 @@ import csv
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
+
 import matplotlib.pyplot as plt
 
 
-def read(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], rows[1:]
-    return {h: [float(r[i]) for r in data] for i, h in enumerate(head)}
 
 
 def main(results, out):

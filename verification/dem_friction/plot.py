@@ -5,15 +5,12 @@ import math
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
+
 import matplotlib.pyplot as plt
 
 
-def read(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    return {h: [float(r[i]) for r in rows[1:]] for i, h in enumerate(rows[0])}
 
 
 def main(results, out):
