@@ -538,15 +538,18 @@ TEST(BiaxialFull, TableOneStrengthStudy) {
                    " % of the grains, normal at " + std::to_string(int(band_spin.angle_deg)) + "°");
     res.inform(tag + "pre-peak rotation: localisation index of the most active band", band_spin_pre.index());
     // Breaks: the share of post-peak breaks inside the band (issue 5 point 4's first example).
+    // Issue 5 point 4 asks for one localisation measure: breaks and rotation are each compared
+    // (informative rows) and the assertion is that at least one of them localises.
+    const double no_ref = std::numeric_limits<double>::quiet_NaN();
     bool breaks_localise =
-        res.check(ref(), tag + "post-peak breaks: localisation index (share in band / particle share)",
-                  band_post.index(), "localisation_index");
-    breaks_localise &= res.check(ref(), tag + "post-peak breaks: localisation index post-peak / pre-peak",
-                                 band_post.index() / band_pre.index(), "localisation_gain");
+        res.compare(ref(), tag + "post-peak breaks: localisation index (share in band / particle share)",
+                    band_post.index(), no_ref, "localisation_index");
+    breaks_localise &= res.compare(ref(), tag + "post-peak breaks: localisation index post-peak / pre-peak",
+                                   band_post.index() / band_pre.index(), no_ref, "localisation_gain");
     // Rotation: the share of post-peak particle rotation inside the band (its second example).
     bool rotation_localises =
-        res.check(ref(), tag + "post-peak rotation: localisation index (share in band / particle share)",
-                  band_spin.index(), "localisation_index");
+        res.compare(ref(), tag + "post-peak rotation: localisation index (share in band / particle share)",
+                    band_spin.index(), no_ref, "localisation_index");
     // Before the peak the crystal deforms nearly affinely and its grains hardly turn, so the
     // pre-peak rotation is a tiny, noisy field whose index says little; "after the peak" is
     // checked as the share of the band's rotation that happens after the peak.
@@ -560,11 +563,13 @@ TEST(BiaxialFull, TableOneStrengthStudy) {
           band_post_rotation += spin[i];
         }
     }
-    rotation_localises &= res.check(ref(), tag + "share of the band's rotation that happens after the peak",
-                                    band_post_rotation / (band_pre_rotation + band_post_rotation),
-                                    "band_rotation_after_peak");
-    EXPECT_TRUE(breaks_localise || rotation_localises)
-        << "neither the post-peak breaks nor the post-peak rotations localise in a band";
+    rotation_localises &= res.compare(ref(), tag + "share of the band's rotation that happens after the peak",
+                                      band_post_rotation / (band_pre_rotation + band_post_rotation), no_ref,
+                                      "band_rotation_after_peak");
+    const bool localises = breaks_localise || rotation_localises;
+    res.record(tag + "post-peak localisation in a band (breaks or rotation, rows above)", localises ? 1 : 0, 1,
+               "breaks or rotation localise", localises, "", "issue 5 point 4: one localisation measure suffices");
+    EXPECT_TRUE(localises) << "neither the post-peak breaks nor the post-peak rotations localise in a band";
     // Picture data (Fig. 7): grains coloured by broken bonds at the end, and the band.
     std::vector<double> total(n), rot(n);
     for (std::size_t i = 0; i < n; ++i) {
