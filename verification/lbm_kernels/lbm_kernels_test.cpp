@@ -72,7 +72,7 @@ void add_obstacle(Fluid& f) {
   for (int y = 0; y < f.ny(); ++y)
     for (int x = 1; x < f.nx() - 1; ++x)
       if ((x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r && y > 0 && y < f.ny() - 1)
-        f.set_solid(x, y, true, {0.01, -0.02});  // a moving body: eq. (16) on its links
+        f.set_solid(x, y, true, {0.03, 0.0});  // a moving body: eq. (16) on its links (resting along y)
 }
 
 /// Max |difference| over all populations of all fluid nodes, and the count of differing values.
@@ -106,6 +106,15 @@ TEST(LbmKernels, FastEqualsReference) {
           add_obstacle(fast);
           add_obstacle(plain);
           for (int s = 0; s < steps; ++s) {
+            // The body stops, then moves again: links switch between the resting (copy) and the
+            // moving (eq. 16) path of the fast kernel; the split must follow the velocities.
+            if (s == steps / 3 || s == 2 * steps / 3) {
+              const lbdem::lbm::Vec u = s == steps / 3 ? lbdem::lbm::Vec{0.0, 0.0} : lbdem::lbm::Vec{-0.02, 0.01};
+              for (Fluid* f : {&fast, &plain})
+                for (int y = 0; y < f->ny(); ++y)
+                  for (int x = 0; x < f->nx(); ++x)
+                    if (f->is_solid(x, y)) f->set_solid_velocity(x, y, u);
+            }
             fast.step();
             plain.step_reference();
           }

@@ -47,6 +47,7 @@ struct Geometry {
   };
   std::vector<ZouHeNode> zou_he_nodes;
   std::size_t fluid_nodes = 0;
+  std::uint64_t version = 0;  // incremented by every rebuild
 
   std::size_t id(int x, int y) const {
     return static_cast<std::size_t>(x + 1) + static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(y + 1);
@@ -130,6 +131,7 @@ struct Geometry {
       }
     }
     row_runs[ny] = static_cast<int>(runs.size());
+    ++version;
     dirty = false;
   }
 };
@@ -172,7 +174,7 @@ class Engine {
   void step(Geometry& geo, const Fluid::LinkVelocity& link_velocity, const Fluid::LinkObserver& observer) {
     if (geo.dirty) geo.rebuild(params_);
     copy_periodic_halo(geo);
-    bounce_back_links(geo, link_velocity, observer);
+    bounce_back_links<Reference>(geo, link_velocity, observer);
     if constexpr (std::is_same_v<T, float>) {
       if (params_.float_rounding == FluidParams::FloatRounding::Stochastic) {
         // Double arithmetic, unbiased rounding into float (stream_collide.hpp).
@@ -255,10 +257,12 @@ class Engine {
   /// Halfway bounce-back with the moving-wall term, eq. (16): for the link x_f → x_f + e_α,
   /// f_ᾱ(x_f, t+1) = f̃_α(x_f, t) − 2 w_α ρ (e_α·u_w)/c_s². The value goes into the solid
   /// node's ᾱ slot, which is exactly where x_f pulls f_ᾱ from.
+  /// Reference = true: every link through the general rule (the plain path the fast split into
+  /// resting and moving links is tested against).
+  template <bool Reference>
   void bounce_back_links(const Geometry& geo, const Fluid::LinkVelocity& link_velocity,
                          const Fluid::LinkObserver& observer) {
     Populations<T>& p = a_;
-    const auto n_links = static_cast<std::ptrdiff_t>(geo.links.size());
     auto one_link = [&](const SolidLink& l) {
       const std::size_t fluid = p.index(l.x, l.y);
       const std::size_t solid = p.index(l.solid_x(), l.solid_y());
@@ -275,12 +279,38 @@ class Engine {
       p.at(d2q9::opposite[a], solid) = f_back;
       if (observer) observer(l, double(f_out) + d2q9::w[a], double(f_back) + d2q9::w[a]);
     };
-    if (link_velocity || observer) {
-      for (std::ptrdiff_t k = 0; k < n_links; ++k) one_link(geo.links[k]);
-    } else {
-#pragma omp parallel for schedule(static) if (n_links > 4096)
-      for (std::ptrdiff_t k = 0; k < n_links; ++k) one_link(geo.links[k]);
+    if (Reference || link_velocity || observer) {
+      for (const SolidLink& l : geo.links) one_link(l);
+      return;
     }
+    // Without hooks: links into resting solids are a plain copy between two precomputed
+    // offsets (e_α·u_w = 0 in eq. 16); only links into moving solids take the general path.
+    if (links_version_ != geo.version) index_links(geo);
+    T* base = p.dir(0);
+    const auto n_resting = static_cast<std::ptrdiff_t>(resting_links_.size());
+#pragma omp parallel for schedule(static) if (n_resting > 65536)
+    for (std::ptrdiff_t k = 0; k < n_resting; ++k) base[resting_links_[k].to] = base[resting_links_[k].from];
+    for (const std::size_t k : moving_links_) one_link(geo.links[k]);
+  }
+
+  /// Splits the links into resting ones (as offsets from dir(0): from = α·size + x_f,
+  /// to = ᾱ·size + x_s, the same in both lattices) and moving ones.
+  void index_links(const Geometry& geo) {
+    resting_links_.clear();
+    moving_links_.clear();
+    const std::size_t size = a_.size();
+    for (std::size_t k = 0; k < geo.links.size(); ++k) {
+      const SolidLink& l = geo.links[k];
+      const Vec& u = geo.solid_velocity[geo.id(l.solid_x(), l.solid_y())];
+      if (d2q9::ex[l.direction] * u[0] + d2q9::ey[l.direction] * u[1] != 0.0) {
+        moving_links_.push_back(k);
+      } else {
+        resting_links_.push_back({static_cast<std::size_t>(l.direction) * size + a_.index(l.x, l.y),
+                                  static_cast<std::size_t>(d2q9::opposite[l.direction]) * size +
+                                      a_.index(l.solid_x(), l.solid_y())});
+      }
+    }
+    links_version_ = geo.version;
   }
 
   // ---------------------------------------------------------------- fields
@@ -310,6 +340,12 @@ class Engine {
   Populations<T> a_, b_;  // a_: state at time t (post-collision); b_: written by the next step
   bool streaming_ = false;
   std::int64_t step_count_ = 0;
+  struct LinkOffsets {
+    std::size_t from, to;
+  };
+  std::vector<LinkOffsets> resting_links_;
+  std::vector<std::size_t> moving_links_;
+  std::uint64_t links_version_ = ~std::uint64_t(0);
 };
 
 struct Fluid::Impl {
@@ -552,6 +588,7 @@ void Fluid::set_solid(int x, int y, bool solid, Vec velocity) {
     geo.dirty = true;
   }
   geo.solid_velocity[geo.id(x, y)] = solid ? velocity : Vec{0.0, 0.0};
+  ++geo.version;  // the split of links into resting and moving ones may have changed
 }
 
 bool Fluid::is_solid(int x, int y) const {
@@ -562,6 +599,7 @@ bool Fluid::is_solid(int x, int y) const {
 void Fluid::set_solid_velocity(int x, int y, Vec velocity) {
   check_inside(params_, x, y);
   impl_->geo.solid_velocity[impl_->geo.id(x, y)] = velocity;
+  ++impl_->geo.version;
 }
 
 const std::vector<SolidLink>& Fluid::solid_links() {

@@ -101,8 +101,9 @@ class Fluid {
 
   /// One time step with the fast kernel.
   void step();
-  /// One time step with the plain reference kernel (a serial loop over all nodes with a flag
-  /// test and no fusion tricks), for testing the fast kernel against it.
+  /// One time step with the plain reference path (a serial loop over all nodes with a flag
+  /// test, and every solid link through the general eq. (16) rule), for testing the fast path
+  /// (fused runs, resting-link copies, OpenMP, non-temporal stores) against it.
   void step_reference();
 
   // -------------------------------------------------------------- fields (time t = steps())
