@@ -153,6 +153,16 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
       throw SceneError(tau_path, m.str());
     }
     if (d.nx < 3 || d.ny < 3) throw SceneError("/fluid/dx", "the lattice has fewer than 3 cells across");
+    if (sc.fluid->collision == CollisionOperator::MRT)
+      throw SceneError("/fluid/collision/operator", "\"mrt\" is not implemented in this build (use \"bgk\" or \"trt\")");
+    // An on-node Zou–He side on x and another on y would leave the shared corner node undefined.
+    auto zou_he = [&](int side) {
+      const auto t = sc.fluid->boundaries[side].type;
+      return t == FluidBoundary::Type::Velocity || t == FluidBoundary::Type::Pressure;
+    };
+    if ((zou_he(kXMin) || zou_he(kXMax)) && (zou_he(kYMin) || zou_he(kYMax)))
+      throw SceneError("/fluid/boundaries", "Zou-He velocity/pressure sides on both an x side and a y side are not "
+                                            "supported (the corner node would be undefined)");
     // The measured stability map (verification/lbm_stability): the largest lid Mach number a
     // lid-driven cavity survives at this τ. Outside its τ range the map says nothing (note).
     const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
