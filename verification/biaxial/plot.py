@@ -1,6 +1,5 @@
 #!/usr/bin/env python3
 """plot.py <results_dir> <out_dir>: biaxial compression (paper Figs. 6, 7, 8) and convergence."""
-import csv
 import math
 import os
 import sys
@@ -13,8 +12,6 @@ from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
 
 STRENGTHS = [("0078", "Rn = Rt = 0.0078 N"), ("039", "Rn = Rt = 0.039 N"), ("078", "Rn = Rt = 0.078 N")]
-
-
 
 
 def curves(src, prefix, keys):

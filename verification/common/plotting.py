@@ -14,11 +14,13 @@ matplotlib.use("Agg")
 def read_csv(path):
     """Columns of a results CSV (header row, then numbers) as {name: [float, ...]}.
 
-    Empty cells are skipped (columns of a series may have different lengths); cells that are not
+    Lines starting with '#' are comments. Empty cells are skipped (columns of a series may have different lengths); cells that are not
     numbers become NaN.
     """
     with open(path) as f:
-        rows = list(csv.reader(f))
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    if not rows:
+        return {}
     head, data = rows[0], rows[1:]
     out = {h: [] for h in head}
     for r in data:

@@ -1,6 +1,5 @@
 #!/usr/bin/env python3
 """plot.py <results_dir> <out_dir>: energy error of one collision and drift over 1e4 collisions."""
-import csv
 import os
 import sys
 
@@ -8,8 +7,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
 
 import matplotlib.pyplot as plt
-
-
 
 
 def main(results, out):

@@ -1,19 +1,13 @@
 #!/usr/bin/env python3
 """Mass drift against time, double and float, walled and periodic box.
 Usage: plot.py <results_dir> <out_dir>"""
-import csv
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
+
 import matplotlib.pyplot as plt
-
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
 def main():

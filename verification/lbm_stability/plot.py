@@ -2,21 +2,15 @@
 """Stability map: largest stable lid Mach number against τ, BGK and TRT, the measured run (if
 the slow study ran) and the stored map compiled into the library.
 Usage: plot.py <results_dir> <out_dir>"""
-import csv
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from plotting import read_csv as read  # noqa: E402  (sets the Agg backend)
+
 import matplotlib.pyplot as plt
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
 def main():

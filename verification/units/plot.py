@@ -15,6 +15,7 @@ def main(results, out):
     base = os.path.join(results, "units")
     curve = read(os.path.join(base, "dx_vs_dt.csv"))
     point = read(os.path.join(base, "paper_point.csv"))
+    os.makedirs(out, exist_ok=True)
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     ax.loglog(curve["dt_s"], curve["dx_m"], label=r"eq. (2): $\delta_x=\sqrt{3\nu\delta_t/(\tau-1/2)}$, $\tau=1$")
     ax.loglog(point["dt_s"], point["dx_m"], "o", label=r"sand production: $\delta_t=1.6\times10^{-4}$ s")
