@@ -114,6 +114,23 @@ void Simulation::begin_stage(std::size_t k) {
   update_reference_geometry();
 }
 
+std::optional<double> Simulation::wall_span(const std::vector<int>& walls, int axis) const {
+  if (!dem_ || walls.size() < 2) return std::nullopt;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int w : walls) {
+    lo = std::min(lo, dem_->wall(std::size_t(w)).point[axis]);
+    hi = std::max(hi, dem_->wall(std::size_t(w)).point[axis]);
+  }
+  return hi - lo;
+}
+
+double Simulation::mean_wall_stress(const std::vector<int>& walls) const {
+  if (!dem_ || walls.empty()) return kNaN;
+  double s = 0;
+  for (int w : walls) s += dem_->wall(std::size_t(w)).stress;
+  return s / double(walls.size());
+}
+
 void Simulation::update_reference_geometry() {
   if (reference_height_ || !dem_ || stage_ >= scene_.loading.size()) return;
   // The strain reference is the geometry at the start of the first stage that drives a
@@ -121,57 +138,26 @@ void Simulation::update_reference_geometry() {
   bool drives = false;
   for (int w : y_walls_) drives |= dem_->wall(std::size_t(w)).motion.type == WallMotion::Type::Velocity;
   if (!drives) return;
-  auto extent = [&](const std::vector<int>& walls, int axis) -> std::optional<double> {
-    if (walls.size() < 2) return std::nullopt;
-    double lo = INFINITY, hi = -INFINITY;
-    for (int w : walls) {
-      lo = std::min(lo, dem_->wall(std::size_t(w)).point[axis]);
-      hi = std::max(hi, dem_->wall(std::size_t(w)).point[axis]);
-    }
-    return hi - lo;
-  };
-  reference_height_ = extent(y_walls_, 1);
-  reference_width_ = extent(x_walls_, 0);
+  reference_height_ = wall_span(y_walls_, 1);
+  reference_width_ = wall_span(x_walls_, 0);
 }
 
 double Simulation::axial_strain() const {
-  if (!reference_height_ || y_walls_.size() < 2) return 0.0;
-  double lo = INFINITY, hi = -INFINITY;
-  for (int w : y_walls_) {
-    lo = std::min(lo, dem_->wall(std::size_t(w)).point[1]);
-    hi = std::max(hi, dem_->wall(std::size_t(w)).point[1]);
-  }
-  return (*reference_height_ - (hi - lo)) / *reference_height_;
+  const auto height = wall_span(y_walls_, 1);
+  if (!reference_height_ || !height) return 0.0;
+  return (*reference_height_ - *height) / *reference_height_;
 }
 
 double Simulation::volumetric_strain() const {
-  if (!reference_height_ || !reference_width_ || x_walls_.size() < 2) return 0.0;
-  double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
-  for (int w : x_walls_) {
-    xl = std::min(xl, dem_->wall(std::size_t(w)).point[0]);
-    xh = std::max(xh, dem_->wall(std::size_t(w)).point[0]);
-  }
-  for (int w : y_walls_) {
-    yl = std::min(yl, dem_->wall(std::size_t(w)).point[1]);
-    yh = std::max(yh, dem_->wall(std::size_t(w)).point[1]);
-  }
+  const auto height = wall_span(y_walls_, 1), width = wall_span(x_walls_, 0);
+  if (!reference_height_ || !reference_width_ || !height || !width) return 0.0;
   const double a0 = *reference_height_ * *reference_width_;
-  return (a0 - (xh - xl) * (yh - yl)) / a0;
+  return (a0 - *width * *height) / a0;
 }
 
-double Simulation::wall_stress_xx() const {
-  if (!dem_ || x_walls_.empty()) return kNaN;
-  double s = 0;
-  for (int w : x_walls_) s += dem_->wall(std::size_t(w)).stress;
-  return s / double(x_walls_.size());
-}
+double Simulation::wall_stress_xx() const { return mean_wall_stress(x_walls_); }
 
-double Simulation::wall_stress_yy() const {
-  if (!dem_ || y_walls_.empty()) return kNaN;
-  double s = 0;
-  for (int w : y_walls_) s += dem_->wall(std::size_t(w)).stress;
-  return s / double(y_walls_.size());
-}
+double Simulation::wall_stress_yy() const { return mean_wall_stress(y_walls_); }
 
 void Simulation::loading_phase() {
   if (loading_over_ || !dem_) return;

@@ -83,6 +83,10 @@ class Simulation {
   void end_stage();
   void update_reference_geometry();
   void health_phase();
+  /// Distance between the outermost of `walls` along `axis` (none with fewer than two walls).
+  std::optional<double> wall_span(const std::vector<int>& walls, int axis) const;
+  /// Mean compressive stress of `walls` [Pa] (NaN without walls).
+  double mean_wall_stress(const std::vector<int>& walls) const;
 
   Scene scene_;
   DerivedParameters derived_;
