@@ -74,7 +74,7 @@ DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const DemOpt
     require(q.radius > 0.0 && std::isfinite(q.radius), path + "/radius", "must be positive");
     const int s = species_of(q.material, path + "/material");
     // 2D disc of thickness t (SPEC §2): m = ρs π r² t, I = ½ m r².
-    const double mass = densities[s] * std::numbers::pi * q.radius * q.radius * domain.thickness;
+    const double mass = disc_mass(densities[s], q.radius, domain.thickness);
     const double inertia = 0.5 * mass * q.radius * q.radius;
     p.x.push_back(q.position[0]);
     p.y.push_back(q.position[1]);

@@ -3,23 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/dem/dem_system.hpp"
 #include "lbdem/lattice/stability_map.hpp"
 
 namespace lbdem {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /// τ − ½ must be at least this: below it the lattice viscosity is too small to be stable at
 /// any Mach number the measured map covers (its lowest τ is 0.501).
 constexpr double kTauMargin = 1e-3;
-
-double disc_mass(const Material& m, double r, double thickness) {
-  return m.density * kPi * r * r * thickness;
-}
 
 /// Largest speed the fluid is expected to reach [m/s] (for the Mach check).
 double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
@@ -98,9 +95,9 @@ DerivedParameters derive(const Scene& sc) {
     double min_crit = INFINITY, min_tc = INFINITY, dmax = 0;
     for (const auto& p : s.particles) {
       const auto& m = s.materials.at(p.material);
-      const double mass = disc_mass(m, p.radius, sc.domain.thickness);
+      const double mass = dem::disc_mass(m.density, p.radius, sc.domain.thickness);
       min_crit = std::min(min_crit, std::sqrt(mass / m.kn));          // paper §4.2: √(m/Kn)
-      min_tc = std::min(min_tc, kPi * std::sqrt(0.5 * mass / m.kn));  // π√(m*/kn), m* = m/2
+      min_tc = std::min(min_tc, std::numbers::pi * std::sqrt(0.5 * mass / m.kn));  // π√(m*/kn), m* = m/2
       dmax = std::max(dmax, 2.0 * p.radius);
     }
     if (!s.particles.empty()) {

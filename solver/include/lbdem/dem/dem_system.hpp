@@ -18,6 +18,7 @@
 // identical for any number of OpenMP threads.
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -250,6 +251,11 @@ class DemSystem {
 /// Particles must already be expanded from generators into `solids.particles`.
 /// Throws lbdem::SceneError for unknown materials or non-physical values.
 /// `options` carries the switches a scene file does not (yet) expose.
+/// Mass of a 2D disc of thickness t (SPEC §2, PFC2D convention): m = ρs π r² t.
+inline double disc_mass(double density, double radius, double thickness) {
+  return density * std::numbers::pi * radius * radius * thickness;
+}
+
 struct DemOptions {
   bool clip_normal_tension = false;
   bool brute_force_neighbours = false;
