@@ -36,7 +36,12 @@ TEST(BadScenes, EachIsRejectedWithExitCode2AndItsMessage) {
     EXPECT_NE(r.output.find(fragment), std::string::npos)
         << file << ": expected the fragment \"" << fragment << "\" in:\n"
         << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n') >= 1, true);
+    // One clear message: exactly one error line, and it names a JSON path ("/...").
+    const std::string prefix = "lbdem: invalid scene: /";
+    const auto first = r.output.find(prefix);
+    EXPECT_NE(first, std::string::npos) << file << ": no error line naming a JSON path in:\n" << r.output;
+    if (first != std::string::npos)
+      EXPECT_EQ(r.output.find(prefix, first + 1), std::string::npos) << file << ": more than one error line";
     if (r.exit_code == 2 && r.output.find(fragment) != std::string::npos) ++matched;
   }
   auto& res = lbdem::verify::Results::of("bad_scenes");
