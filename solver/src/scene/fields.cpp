@@ -320,10 +320,10 @@ const FieldTable<CouplingScene>& coupling() {
                                                "Aidun's covered/uncovered node impulses, eqs. (20)–(23)"),
        field<&CouplingScene::force_averaging>(
            "force_averaging", P::Default, Range::closed(1, 2), "", "",
-           "LBM steps whose mean hydrodynamic force the DEM gets. Measured (settling_feng1994 at "
-           "d = 10 dx, issue 9): with 1, a free disc blows up within 600 steps at "
-           "tau <= 0.6 (rho_s/rho_f = 1.01, 1.1, 1.5); with 2 it settles (and lands "
-           "at tau = 0.6). Use 2 below tau = 0.65")}};
+           "LBM steps whose mean hydrodynamic force the DEM gets; 1 = the paper's last-step force. "
+           "Measured (verification/coupling_stability, issue 9): a settling and landing disc is "
+           "stable in 26 of 36 runs (rho_s/rho_f 1.001-10, tau 0.51-1.5) with 2, in 10 with 1, "
+           "and none stable with 1 fails with 2")}};
   return t;
 }
 

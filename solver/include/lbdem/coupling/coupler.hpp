@@ -24,8 +24,9 @@
 // alternate sign every step and grow ≈ 4 % per step until the run stops at step 350 (Mach
 // above the bound), with BGK or TRT, with or without Aidun's impulses. The mean of two
 // successive steps has zero gain at the period-2 frequency and a half-step lag elsewhere; with
-// it the run is stable and reaches Uhlmann's (2005) trailing u_max. Off by default (the paper
-// runs at τ = 1, where the mode is damped at once).
+// it the run is stable and reaches Uhlmann's (2005) trailing u_max. On by default since the
+// stability map measured it (params.hpp); the paper's single-step force is force_averaging = 1
+// (at the paper's τ = 1 the mode is damped at once, and the two agree).
 //
 // Domain-wall links (the box's own bounce-back sides) are summed into boundary_force() so that
 // the total momentum balance can be checked.

@@ -10,8 +10,11 @@ struct CouplingParams {
   bool aidun_correction = true;  // eqs. (20)–(23)
   /// LBM steps over which the hydrodynamic force and torque handed to the DEM are averaged:
   /// 1 = the last step's (paper); 2 = the mean of the last two, which removes the period-2
-  /// oscillation of the momentum exchange near τ = ½ (coupling/coupler.hpp).
-  int force_averaging = 1;
+  /// oscillation of the momentum exchange near τ = ½ (coupling/coupler.hpp). The default is 2:
+  /// measured on the stability map (verification/coupling_stability, 36 settling-and-landing
+  /// runs over ρs/ρf = 1.001…10 and τ = 0.51…1.5), 26 runs are stable with 2 against 10 with 1,
+  /// and no run stable with 1 fails with 2; the d = 16 settling Re_t moves by 2e-8.
+  int force_averaging = 2;
 };
 
 }  // namespace lbdem::coupling
