@@ -215,6 +215,11 @@ DerivedParameters derive(const Scene& sc) {
       const auto& m = s.materials.at(s.particles.front().material);
       d.inertial_number = rate * dmax / std::sqrt(pressure / m.density);
     }
+    d.overlap = estimate_overlap(s, sc.domain, d.settling_velocity);  // scene/overlaps.hpp
+    d.overlap_bound = overlap_bound(s, d.overlap);
+    if (s.max_overlap_ratio && d.overlap.ratio > *s.max_overlap_ratio)
+      d.notes.push_back(
+          "the expected overlap exceeds the scene's max_overlap_ratio: the run may stop with exit 3");
   }
   return d;
 }
@@ -288,49 +293,7 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
         << " s (disc-disc and disc-wall contacts; a wall's kn mixes with the disc's in series)";
       throw SceneError(s.dt ? "/solids/dt" : "/solids/substeps", m.str());
     }
-    // Overlaps beyond the allowed fraction of the smaller radius (sweep along x).
-    std::vector<size_t> order(s.particles.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return s.particles[a].position[0] < s.particles[b].position[0]; });
-    double rmax = 0;
-    for (const auto& p : s.particles) rmax = std::max(rmax, p.radius);
-    for (size_t a = 0; a < order.size(); ++a) {
-      const auto& p = s.particles[order[a]];
-      for (size_t b = a + 1; b < order.size(); ++b) {
-        const auto& q = s.particles[order[b]];
-        if (q.position[0] - p.position[0] > p.radius + rmax) break;
-        double dist = std::hypot(q.position[0] - p.position[0], q.position[1] - p.position[1]);
-        double overlap = p.radius + q.radius - dist;
-        if (overlap > s.max_overlap_ratio * std::min(p.radius, q.radius)) {
-          std::ostringstream m;
-          m.precision(4);
-          m << "particles " << order[a] << " and " << order[b] << " overlap by " << overlap
-            << " m, more than max_overlap_ratio = " << s.max_overlap_ratio << " of the smaller radius";
-          throw SceneError(particle_path(s, std::min(order[a], order[b])), m.str());
-        }
-      }
-    }
-    // Disc–wall overlaps beyond the same fraction of the radius (a wall is a plane whose normal
-    // points into the sample; a moved wall or a flipped normal was refused only by the run).
-    for (std::size_t w = 0; w < s.walls.size(); ++w) {
-      const auto& wall = s.walls[w];
-      const double norm = std::hypot(wall.normal[0], wall.normal[1]);
-      for (std::size_t i = 0; i < s.particles.size(); ++i) {
-        const auto& p = s.particles[i];
-        const double overlap = p.radius - ((p.position[0] - wall.point[0]) * wall.normal[0] +
-                                           (p.position[1] - wall.point[1]) * wall.normal[1]) /
-                                              norm;
-        if (overlap > s.max_overlap_ratio * p.radius) {
-          std::ostringstream m;
-          m.precision(4);
-          m << "particle " << i << " overlaps wall " << w << " ('" << wall.name << "') by " << overlap
-            << " m, more than max_overlap_ratio = " << s.max_overlap_ratio
-            << " of its radius (the wall's normal points into the sample)";
-          throw SceneError(particle_path(s, i), m.str());
-        }
-      }
-    }
+    check_overlaps(s, d.overlap);  // scene/overlaps.hpp
     // The one place of this cross-field rule (bad-scenes 31); the per-field material ranges are
     // the loader's (read_material), see make_dem.cpp.
     for (const auto& [name, mat] : s.materials)
@@ -384,6 +347,10 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     if (d.dem_dt > 0) row("DEM time step", num(d.dem_dt), "s");
     if (d.steps_per_contact > 0) row("DEM steps per contact", num(d.steps_per_contact));
     if (d.units) row("DEM sub-steps per LBM step", std::to_string(d.dem_substeps));
+    if (d.overlap.ratio > 0)
+      row("expected largest overlap / r", num(d.overlap.ratio),
+          "(impact at " + num(d.overlap.impact_velocity) + " m/s; run stops at " + num(d.overlap_bound) +
+              ")");
     if (d.inertial_number > 0)
       row("inertial number of loading", num(d.inertial_number), "(quasi-static < 1e-3)");
   }

@@ -144,10 +144,11 @@ const FieldTable<SolidsScene>& solids() {
        field<&SolidsScene::neighbour_skin>("neighbour_skin", P::Default, kNonNegative, "m", "",
                                            "Verlet-list skin; 0 = 0.1 × the smallest radius"),
        field<&SolidsScene::max_overlap_ratio>(
-           "max_overlap_ratio", P::Default, Range{0.0, 1.0, true, false}, "",
+           "max_overlap_ratio", P::Optional, Range{0.0, 1.0, true, false}, "",
            "an overlap of a whole radius puts one centre inside the other disc",
-           "`check` refuses initial overlaps above ratio × smaller radius; at "
-           "run time exit 3")}};
+           "`check` refuses initial overlaps above ratio × smaller radius (0.2 when absent); at "
+           "run time exit 3. Absent: 1.25 × the overlap `check` expects from impacts, weight and "
+           "servo stress (at least 0.2, at most 0.9; scene/overlaps.hpp)")}};
   return t;
 }
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lbdem/scene/overlaps.hpp"
+
 namespace lbdem::dem {
 
 namespace {
@@ -89,7 +91,8 @@ DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const std::o
   // The resolved periodicity (scene/periodicity.hpp: the Simulation fills in the rule's answer).
   config.periodic = {domain.periodic_x.value_or(false), domain.periodic_y.value_or(false)};
   config.skin = solids.neighbour_skin;
-  config.max_overlap_ratio = solids.max_overlap_ratio;
+  // The Simulation resolves an absent ratio from check's estimate first (scene/overlaps.hpp).
+  config.max_overlap_ratio = solids.max_overlap_ratio.value_or(kDefaultOverlapRatio);
   config.clip_normal_tension = options.clip_normal_tension;
   config.repulsion_range = solids.repulsion_range;
   config.repulsion_stiffness = solids.repulsion_stiffness;

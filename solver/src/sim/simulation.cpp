@@ -42,6 +42,9 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), derived_(derive(scen
     const std::array<bool, 2> periodic = dem_periodicity(scene_);
     domain.periodic_x = periodic[0];
     domain.periodic_y = periodic[1];
+    // The overlap bound the run stops at: the scene's, or resolved from check's estimate
+    // (scene/overlaps.hpp); the resolved scene written to the output folder shows it.
+    scene_.solids->max_overlap_ratio = derived_.overlap_bound;
     dem_ = std::make_unique<dem::DemSystem>(dem::make_dem(*scene_.solids, domain, scene_.bonds));
     dem_->set_dt(derived_.dem_dt);
     if (!fluid_) dt_ = derived_.dem_dt;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lbdem/lattice/params.hpp"
+#include "lbdem/scene/overlaps.hpp"
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/units/units.hpp"
 
@@ -32,6 +33,8 @@ struct DerivedParameters {
   int dem_substeps = 1;            // DEM sub-steps per LBM step
   double steps_per_contact = 0.0;  // contact_duration / dem_dt
   double inertial_number = 0.0;    // I = γ̇ d / √(p/ρs) of the fastest loading stage (0 if none)
+  OverlapEstimate overlap;         // the largest overlap expected (scene/overlaps.hpp)
+  double overlap_bound = 0.0;      // the ratio the run stops at (given, or from `overlap`)
   double memory_bytes = 0.0;       // estimate
   std::vector<std::string> notes;  // human-readable remarks
 };

@@ -138,8 +138,10 @@ struct SolidsScene {
   // scenes need dt.
   std::optional<double> dt;
   std::optional<int> substeps;
-  double neighbour_skin = 0.0;     // [m] Verlet skin; 0 = 0.1 × smallest radius
-  double max_overlap_ratio = 0.2;  // numerical failure when overlap > ratio × smaller radius
+  double neighbour_skin = 0.0;  // [m] Verlet skin; 0 = 0.1 × smallest radius
+  /// Numerical failure when an overlap exceeds ratio × the smaller radius; absent = from the
+  /// expected-overlap estimate, at least 0.2 (scene/overlaps.hpp).
+  std::optional<double> max_overlap_ratio;
   /// Short-range repulsion for DKT (Glowinski/Wan–Turek, SPEC.md §4), 0 = off.
   double repulsion_range = 0.0;      // ρ [m]
   double repulsion_stiffness = 0.0;  // 1/ε [N/m³]: F = (1/ε) (X_i − X_j) gap² (dem_system.hpp)
