@@ -22,13 +22,12 @@ namespace {
 /// any Mach number the measured map covers (its lowest τ is 0.501).
 constexpr double kTauMargin = 1e-3;
 
-/// Largest speed the fluid is expected to reach [m/s] (for the Mach check).
-double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
+/// Largest speed the fluid is expected to reach [m/s] (for the Mach check). A scene's own
+/// expected_max_velocity is its author's total and is used, with a note when the forcing's
+/// open-channel estimate exceeds it (a porous medium slows the flow, an open channel does not).
+/// `unbounded` is set for a body force with no wall across it: nothing bounds that flow.
+double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes, bool& unbounded) {
   const auto& f = *sc.fluid;
-  if (f.expected_max_velocity > 0) {
-    notes.push_back("expected maximum velocity given by the scene");
-    return f.expected_max_velocity;
-  }
   double u = std::hypot(f.initial_velocity[0], f.initial_velocity[1]);
   for (const auto& b : f.boundaries) u = std::max(u, std::hypot(b.velocity[0], b.velocity[1]));
   // Plane Poiseuille estimate u_max = g H² / (8ν) across the walled direction, with the body
@@ -51,8 +50,14 @@ double estimate_max_velocity(const Scene& sc, std::vector<std::string>& notes) {
       notes.push_back(std::string("u_max estimated as plane Poiseuille g H^2/(8 nu) along ") +
                       (axis ? "y" : "x"));
     } else {
-      notes.push_back("forcing without walls across it: give fluid.expected_max_velocity for the Mach check");
+      unbounded = true;
     }
+  }
+  if (f.expected_max_velocity > 0) {
+    notes.push_back("expected maximum velocity given by the scene");
+    if (u > f.expected_max_velocity)
+      notes.push_back("the forcing's open-channel estimate exceeds the scene's expected_max_velocity");
+    return f.expected_max_velocity;
   }
   return u;
 }
@@ -146,7 +151,7 @@ DerivedParameters derive(const Scene& sc) {
     d.nu_lattice = (tau - 0.5) / 3.0;
     d.nx = int(std::lround(sc.domain.size[0] / dx));
     d.ny = int(std::lround(sc.domain.size[1] / dx));
-    d.expected_max_velocity = estimate_max_velocity(sc, d.notes);
+    d.expected_max_velocity = estimate_max_velocity(sc, d.notes, d.unbounded_forcing);
     // Settling discs move the fluid with them: their terminal velocity counts on top of the
     // flow's own estimate. A scene's own expected_max_velocity is its author's total and is kept;
     // a note says when the settling estimate exceeds it.
@@ -247,6 +252,11 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
       throw SceneError(tau_path, m.str());
     }
     if (d.nx < 3 || d.ny < 3) throw SceneError("/fluid/dx", "the lattice has fewer than 3 cells across");
+    if (d.unbounded_forcing && !(sc.fluid->expected_max_velocity > 0))
+      throw SceneError(
+          "/fluid/expected_max_velocity",
+          "required with a body force or pressure gradient that has no wall across it: nothing "
+          "but the scene's solids bounds that flow, so the Mach check needs its author's estimate");
     if (sc.fluid->collision == CollisionOperator::MRT)
       throw SceneError("/fluid/collision/operator",
                        "\"mrt\" is not implemented in this build (use \"bgk\" or \"trt\")");

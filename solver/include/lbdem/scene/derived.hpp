@@ -21,6 +21,7 @@ struct DerivedParameters {
   double nu_lattice = 0.0;             // lattice viscosity (τ − ½)/3
   int nx = 0, ny = 0;                  // lattice size
   double expected_max_velocity = 0.0;  // [m/s]
+  bool unbounded_forcing = false;      // a body force with no wall across it (check_stability)
   double settling_velocity = 0.0;      // largest terminal velocity estimate of the discs [m/s]
   double mach = 0.0;                   // u_max / c_s
   double reynolds = 0.0;               // u_max · L / ν with L the grain diameter (or channel width)
