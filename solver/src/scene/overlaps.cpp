@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "lbdem/core/error.hpp"
@@ -89,28 +92,58 @@ double overlap_bound(const SolidsScene& solids, const OverlapEstimate& estimate)
 
 void check_overlaps(const SolidsScene& s, const OverlapEstimate& estimate) {
   const double allowed = s.max_overlap_ratio.value_or(kDefaultOverlapRatio);
-  // Overlaps beyond the allowed fraction of the smaller radius (sweep along x).
-  std::vector<size_t> order(s.particles.size());
+  // Disc–disc overlaps beyond the allowed fraction of the smaller radius. The discs are sorted
+  // into square cells of side 2 r_max and each is compared only with the discs of its own and
+  // the eight neighbouring cells: O(n log n) for any arrangement of discs that do not overlap
+  // (the former sweep along x was O(n²) for a column sharing one x, issue 12 what fails 2), and
+  // the first overlapping pair ends the search.
+  const std::size_t n = s.particles.size();
+  double rmax = 0, xmin = INFINITY, ymin = INFINITY;
+  for (const auto& p : s.particles) {
+    rmax = std::max(rmax, p.radius);
+    xmin = std::min(xmin, p.position[0]);
+    ymin = std::min(ymin, p.position[1]);
+  }
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  // The loader keeps the discs inside the domain; the clamp only keeps a huge domain over tiny
+  // discs from overflowing the index (clamped cells hold more discs, the distances decide).
+  auto index = [&](double v, double lo) {
+    return std::int64_t(std::min(std::floor((v - lo) / (2.0 * rmax)), 1e15));
+  };
+  std::vector<Cell> cell(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cell[i] = {index(s.particles[i].position[0], xmin), index(s.particles[i].position[1], ymin)};
+  std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return s.particles[a].position[0] < s.particles[b].position[0]; });
-  double rmax = 0;
-  for (const auto& p : s.particles) rmax = std::max(rmax, p.radius);
-  for (size_t a = 0; a < order.size(); ++a) {
-    const auto& p = s.particles[order[a]];
-    for (size_t b = a + 1; b < order.size(); ++b) {
-      const auto& q = s.particles[order[b]];
-      if (q.position[0] - p.position[0] > p.radius + rmax) break;
-      double dist = std::hypot(q.position[0] - p.position[0], q.position[1] - p.position[1]);
-      double overlap = p.radius + q.radius - dist;
-      if (overlap > allowed * std::min(p.radius, q.radius)) {
-        std::ostringstream m;
-        m.precision(4);
-        m << "particles " << order[a] << " and " << order[b] << " overlap by " << overlap
-          << " m, more than max_overlap_ratio = " << allowed << " of the smaller radius";
-        throw SceneError(particle_path(s, std::min(order[a], order[b])), m.str());
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cell[a] < cell[b]; });
+  auto in_cell = [&](const Cell& c) {
+    return std::equal_range(order.begin(), order.end(), c, [&](const auto& l, const auto& r) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(l)>, Cell>)
+        return l < cell[r];
+      else
+        return cell[l] < r;
+    });
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = s.particles[i];
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto [first, last] = in_cell({cell[i].first + dx, cell[i].second + dy});
+        for (auto it = first; it != last; ++it) {
+          const std::size_t j = *it;
+          if (j <= i) continue;  // each pair once
+          const auto& q = s.particles[j];
+          const double dist = std::hypot(q.position[0] - p.position[0], q.position[1] - p.position[1]);
+          const double overlap = p.radius + q.radius - dist;
+          if (overlap > allowed * std::min(p.radius, q.radius)) {
+            std::ostringstream m;
+            m.precision(4);
+            m << "particles " << i << " and " << j << " overlap by " << overlap
+              << " m, more than max_overlap_ratio = " << allowed << " of the smaller radius";
+            throw SceneError(particle_path(s, i), m.str());
+          }
+        }
       }
-    }
   }
   // Disc–wall overlaps beyond the same fraction of the radius (a wall is a plane whose normal
   // points into the sample; a moved wall or a flipped normal was refused only by the run).
