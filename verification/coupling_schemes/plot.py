@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Coupling-scheme plots: the square-array drag error per scheme against resolution, and the
+"""Coupling-scheme plots: the square-array drag error per scheme and cell against c, and the
 vertical hydrodynamic force on a settling disc, psm against the non-shell scheme.
 Usage: plot.py <results_dir> <out_dir>"""
 import glob
@@ -13,21 +13,29 @@ import matplotlib.pyplot as plt
 
 
 def drag(results, out):
-    files = sorted(glob.glob(os.path.join(results, "coupling_schemes", "cylinder_array_*.csv")))
+    """The square array's K error against c per scheme, one line per cell size (the 32- and
+    64-node cells of the fast tier, the bounce-back schemes' 128-node cell of the slow tier)."""
+    d = os.path.join(results, "coupling_schemes")
+    files = sorted(glob.glob(os.path.join(d, "square_array_*.csv")))
+    files = [p for p in files if "staircase" not in os.path.basename(p)]
     if not files:
         return
-    fig, ax = plt.subplots(figsize=(5, 3.8))
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    styles = {32: ":", 64: "-", 128: "--"}
+    colours = {"bounce_back_non_shell": "tab:blue", "galilean_invariant": "tab:orange", "psm": "tab:green"}
     for p in files:
-        scheme = os.path.basename(p)[len("cylinder_array_"):-len(".csv")]
+        name = os.path.basename(p)[len("square_array_"):-len(".csv")]
+        scheme = name[len("fine_"):] if name.startswith("fine_") else name
         s = read(p)
-        for c in sorted(set(s["solid_fraction"])):
-            idx = [i for i in range(len(s["cells"])) if s["solid_fraction"][i] == c]
-            ax.loglog([s["cells"][i] for i in idx], [s["relative_error"][i] for i in idx], "o-",
-                      label=f"{scheme}, c = {c:.1f}")
-    ax.axhline(0.03, color="r", ls=":", label="tolerance (64-node cell)")
-    ax.set_xlabel("cell size [δx]")
+        for n in sorted(set(s["cells"])):
+            idx = [i for i in range(len(s["cells"])) if s["cells"][i] == n]
+            ax.semilogy([s["solid_fraction"][i] for i in idx], [s["relative_error"][i] for i in idx],
+                        styles.get(int(n), "-"), marker="o", ms=3, color=colours.get(scheme, "k"),
+                        label=f"{scheme}, {int(n)} nodes")
+    ax.axhline(0.03, color="r", ls=":", lw=0.8, label="3 % (finer cell, c ≤ 0.4)")
+    ax.set_xlabel("solid fraction c")
     ax.set_ylabel("|K − K_SA| / K_SA")
-    ax.set_title("Square cylinder array, per coupling scheme", fontsize=9)
+    ax.set_title("Square cylinder array (Sangani & Acrivos 1982), per scheme and cell", fontsize=9)
     ax.legend(fontsize=6)
     save(fig, os.path.join(out, "coupling_schemes_drag.png"))
 

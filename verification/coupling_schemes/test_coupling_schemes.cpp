@@ -3,8 +3,7 @@
 //  1. momentum: a prescribed disc moving and spinning in a closed box; the fluid's momentum
 //     change per step against the loads on all bodies and the box's walls (exact for psm:
 //     coupling/psm/scheme.hpp);
-//  2. drag: the Sangani & Acrivos (1982) square array at c = 0.1, 0.2, 0.3, cells of 32 and 64
-//     nodes, as coupling_momentum runs it for the non-shell scheme;
+//  2. drag: the Sangani & Acrivos (1982) square array for c = 0.05 … 0.5 (test_square_array.cpp);
 //  3. Galilean invariance (Wen et al. 2014): a disc at rest in a uniform stream against a disc
 //     moving through fluid at rest at the same relative velocity, and a disc moving with the
 //     stream; tabulated;
@@ -16,7 +15,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -112,89 +110,6 @@ TEST(CouplingSchemes, MomentumBalancePerScheme) {
       results().expect(label, worst, "balance_residual");
     else
       results().inform(label + " (not a conservation law)", worst);
-  }
-}
-
-// ------------------------------------------------------------------------------------------
-/// The periodic square array of coupling_momentum (TRT, τ = 1, body-force driven), K = F/(μU),
-/// F = the disc's hydrodynamic load (+ background), U = the mean of u_x over all n² nodes
-/// (superficial: a solid node moves at the disc's velocity, 0; a partially saturated node's u is
-/// the mixture of fluid and solid velocity in its cell).
-double array_k(const std::string& scheme, int n, double c, double k_ref) {
-  const double dx = 1e-4, length = n * dx, nu = 1e-6, tau = 1.0;
-  const double radius = length * std::sqrt(c / std::numbers::pi);
-  const double dt = (tau - 0.5) * dx * dx / (3 * nu);
-  const double u_target = 1e-4 * dx / dt;
-  const double g = k_ref * nu * u_target / (length * length);
-  json f = fluid(tau, "trt", box("periodic"));
-  f["body_acceleration"] = {g, 0.0};
-  f["expected_max_velocity"] = 10 * u_target;
-  json j = {{"schema_version", 1},
-            {"name", "cylinder_array"},
-            {"domain", {{"size", {length, length}}}},
-            {"fluid", f},
-            {"solids",
-             {{"materials", {{"grain", material()}}},
-              {"particles",
-               {{{"material", "grain"},
-                 {"position", {0.5 * length, 0.5 * length}},
-                 {"radius", radius},
-                 {"fixed", true}}}},
-              {"substeps", 1}}},
-            {"coupling", {{"scheme", scheme}}},
-            {"stop", {{"steps", 10}}}};
-  lbdem::Simulation sim(lbdem::load_scene_json(j));
-  const double nu_lat = (tau - 0.5) / 3.0;
-  const Reference& cm = Reference::of("coupling_momentum");
-  const long max_steps = long(cm.value("max_diffusive_times") * n * n / nu_lat);
-  double k = 0.0, last = 0.0;
-  for (long s = 1; s <= max_steps; ++s) {
-    sim.step();
-    if (s % 200 != 0) continue;
-    std::vector<double> rho, ux, uy;
-    sim.fluid()->fields(rho, ux, uy);
-    double sum = 0.0;
-    for (const double u : ux) sum += u;
-    const auto* cp = sim.coupler();
-    k = (cp->link_loads()[0].fx + cp->background_loads()[0].fx) / (nu_lat * sum / double(n * n));
-    if (std::abs(k - last) < cm.value("steady_tolerance") * std::abs(k)) break;
-    last = k;
-  }
-  return k;
-}
-
-TEST(CouplingSchemes, SquareArrayDragPerScheme) {
-  const Reference& cm = Reference::of("coupling_momentum");
-  const std::vector<double> fractions = {0.1, 0.2, 0.3};
-  const std::vector<double> k_table = {cm.value("k_c010"), cm.value("k_c020"), cm.value("k_c030")};
-  for (const std::string& scheme : schemes({"psm"})) {
-    std::vector<double> cells, cs, ks, errors;
-    for (std::size_t f = 0; f < fractions.size(); ++f) {
-      double previous = INFINITY;
-      const std::string c_name = std::to_string(fractions[f]).substr(0, 4);
-      for (const int n : {32, 64}) {
-        const double k = array_k(scheme, n, fractions[f], k_table[f]);
-        const double error = std::abs(k - k_table[f]) / k_table[f];
-        cells.push_back(n), cs.push_back(fractions[f]), ks.push_back(k), errors.push_back(error);
-        const std::string label =
-            scheme + ": K = F/(μU), c = " + c_name + ", cell " + std::to_string(n) + " nodes";
-        if (n == 64) {
-          results().expect_against(label, k, k_table[f], "drag_fine");
-          EXPECT_LT(error, previous) << scheme << ": the error must fall with resolution";
-          const std::string order_label =
-              scheme + ": order of the K error from the 32- to the 64-node cell, c = " + c_name;
-          if (scheme == "psm")
-            results().expect(order_label, std::log2(previous / error), "drag_order_psm");
-          else
-            results().inform(order_label, std::log2(previous / error));
-        } else {
-          results().compare(label, k, k_table[f], "drag_fine");
-        }
-        previous = error;
-      }
-    }
-    results().series("cylinder_array_" + scheme, {"cells", "solid_fraction", "k", "relative_error"},
-                     {cells, cs, ks, errors});
   }
 }
 
