@@ -153,7 +153,9 @@ int run_scene(const Scene& scene, const RunOptions& options) {
                           : options.output_dir.empty() ? "out/" + scene.name
                                                        : options.output_dir;
   Simulation sim(scene);  // validates and refuses unstable scenes before anything is written
-  RunEnd end;             // output_s: wall time of every write below but the summary's own
+  // Per-step mass figures have a meaning only in per-step rows (monitors every step).
+  sim.keep_mass_ledger(scene.output.monitor_interval <= 0);
+  RunEnd end;  // output_s: wall time of every write below but the summary's own
   const auto output_t0 = Clock::now();
   auto first = sim.monitor_row();
   RunBook book;

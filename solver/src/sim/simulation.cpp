@@ -85,6 +85,7 @@ void Simulation::step() {
   // Coupled (paper Fig. 1): map the bodies at time t, one LBM step (its link exchange sums the
   // momentum exchange), hand force and torque to the DEM, DEM sub-steps to t + δt.
   const bool frozen = loading_->fluid_frozen();
+  mapped_mass_ = stepped_mass_ = 0;
   if (coupler_ && !frozen) timed(timers_.mapping, [&] { mapping_phase(); });
   if (!frozen) timed(timers_.fluid, [&] { fluid_phase(); });
   if (coupler_) timed(timers_.hydrodynamics, [&] { hydrodynamics_phase(frozen); });
@@ -105,10 +106,12 @@ void Simulation::step() {
 void Simulation::mapping_phase() {
   // The first coupled step after a frozen stage re-maps the bodies without impulses (the fluid
   // did not see them move); the very first step uses the constructor's map.
+  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
   if (loading_->take_remap())
     coupler_->initialise(*dem_);
   else if (steps_ > 0)
     coupler_->map(*dem_, steps_);
+  if (mass_ledger_) mapped_mass_ += fluid_->total_mass() - before;
 }
 
 void Simulation::hydrodynamics_phase(bool frozen) {
@@ -120,7 +123,9 @@ void Simulation::hydrodynamics_phase(bool frozen) {
 
 void Simulation::fluid_phase() {
   if (!fluid_) return;
+  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
   fluid_->step();
+  if (mass_ledger_) stepped_mass_ = fluid_->total_mass() - before;
   fluid_node_updates_ += double(fluid_->fluid_node_count());  // the geometry of this step
 }
 
@@ -177,7 +182,9 @@ coupling::BodySetup Simulation::body_setup() const {
 void Simulation::after_excavation() {
   const auto removed = loading_->take_excavation();
   if (!removed) return;
+  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
   if (coupler_) coupler_->remove_bodies(*removed, body_setup(), *dem_);
+  if (mass_ledger_) mapped_mass_ += fluid_->total_mass() - before;
   if (produced_) produced_->remove(*removed);
 }
 
@@ -213,6 +220,12 @@ MonitorRow Simulation::monitor_row() const {
   if (fluid_) {
     const auto& u = *derived_.units;
     add("fluid_mass_lattice", fluid_->total_mass());
+    // The step's mass ledger (simulation.hpp): the non-shell scheme's covers and uncovers move
+    // mass by design (SPEC.md §1.4), so the row's mass is the last row's plus these two.
+    if (mass_ledger_) {
+      add("fluid_mass_mapped_lattice", mapped_mass_);
+      add("fluid_mass_stepped_lattice", stepped_mass_);
+    }
     auto j = fluid_->total_momentum();
     add("fluid_momentum_x_lattice", j[0]);
     add("fluid_momentum_y_lattice", j[1]);

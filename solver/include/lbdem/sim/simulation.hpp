@@ -71,6 +71,10 @@ class Simulation {
   dem::DemSystem* dem() { return dem_.get(); }
   const dem::DemSystem* dem() const { return dem_.get(); }
   bool coupled() const { return coupler_ != nullptr; }
+  /// The fluid mass ledger of each coupled step in the monitors (fluid_mass_mapped_lattice,
+  /// fluid_mass_stepped_lattice; issue 10 verification 6): `lbdem run` keeps it when the rows
+  /// are written every step, since its figures are per step.
+  void keep_mass_ledger(bool on) { mass_ledger_ = on && coupler_ != nullptr; }
   const coupling::Coupler* coupler() const { return coupler_.get(); }
   coupling::Coupler* coupler() { return coupler_.get(); }
 
@@ -128,6 +132,15 @@ class Simulation {
   double last_max_speed_ = -1;
   double last_relative_change_ = INFINITY;
   int fluid_check_interval_ = 50;
+
+  // The fluid mass ledger (issue 10 verification 6), lattice units, of the current step: the
+  // mass Σρ its mapping events moved (covered nodes' mass out, refilled nodes' mass in, an
+  // excavation's released nodes in) and the mass its fluid step changed (the moving-wall term
+  // of eq. (16) injects 2 w_α ρ e_α·u_w / c_s² per link; streaming, the collision and the
+  // resting walls conserve it). Off unless asked (keep_mass_ledger): its three mass sums per
+  // step cost about the reads of a fluid step each.
+  bool mass_ledger_ = false;
+  double mapped_mass_ = 0, stepped_mass_ = 0;
 };
 
 }  // namespace lbdem
