@@ -16,12 +16,17 @@ findings; the third sand strength is taken from the same set (0.039 N; --strengt
 Time step (--dt): `paper` keeps the scene's delta t (the paper's dx/dt at every resolution);
 `small` divides it by 6.4 at the same dx (tau' = 1/2 + (tau - 1/2)/6.4), the choice of
 sand_full_small_dt.json (2.5e-5 s at full resolution: the lattice sound speed for the grains'
-bond-failure bursts, reference-data/sand_production/findings.md section 3); `both` runs each
-run with each. The scene's mach_limit is raised to --mach-limit (default 0.3, so the runtime
-bound is 0.6) so that a run through the bursts finishes and its maximum Mach is reported
-against finding 6's 0.1, not cut short.
+bond-failure bursts, reference-data/sand_production/findings.md section 3); `divN` divides it
+by N (e.g. div2: tau' = 1/2 + (tau - 1/2)/2); `both` runs each run with small and paper. The
+default is div4 (coarse: 1.6e-4 s, tau = 0.53125) with coupling.force_averaging 2 (the mean of
+two steps' fluid force; --force-averaging): at this tau the period-2 force mode of
+coupling/coupler.hpp grows in the closing pores, and with both the coarse runs reach strain 0.03
+(findings.md session 5). The scene's mach_limit is raised to --mach-limit (default 0.3, so the
+runtime bound is 0.6) so that a run through the bursts finishes and its maximum Mach is
+reported against finding 6's 0.1, not cut short.
 
-Usage: study.py [--resolution coarse|medium|full] [--dt small|paper|both] [--jobs 2]
+Usage: study.py [--resolution coarse|medium|full] [--dt div4|small|paper|divN|both] [--jobs 2]
+                [--force-averaging 1|2]
                 [--strain 0.03] [--out DIR] [--lbdem PATH] [--runs ID,...]
 """
 import argparse
@@ -118,6 +123,14 @@ def summarise(m):
     if len(spin) > 2:
         s["mass_drift_per_1000_spin_up"] = drift(spin[1], spin[-1])
     s["mass_change_per_1000_loading"] = drift(rows[0], rows[-1])
+    # The monitors' mass ledger (rows every step): the fluid steps' own change, with what the
+    # covers and uncovers moved counted apart (issue 10 verification 6).
+    if "fluid_mass_stepped_lattice" in m:
+        def stepped(idx):
+            return abs(sum(m["fluid_mass_stepped_lattice"][i] for i in idx)) / mass[idx[0]] * 1000.0 / len(idx)
+        if len(spin) > 2:
+            s["mass_stepped_per_1000_spin_up"] = stepped(spin[1:])
+        s["mass_stepped_per_1000_loading"] = stepped(rows)
     s["prep_steps"] = m["step"][rows[0]]
     return s
 
@@ -270,8 +283,14 @@ def findings(results, strengths, gradients, dt_mode):
     mach = {r["id"]: r["summary"].get("max_mach_run") for r in R.values()}
     f["6_mach_below_0.1"] = {"met": (all(v is not None and v < 0.1 for v in mach.values()) if mach else None),
                              "max_mach": mach}
-    mass = {r["id"]: {"spin_up": r["summary"].get("mass_drift_per_1000_spin_up"),
-                      "loading": r["summary"].get("mass_change_per_1000_loading")} for r in R.values()}
+    # With the ledger (covers and uncovers counted apart): the fluid steps' own change; without
+    # it, the whole change of the fluid mass.
+    def mass_of(sm, stage):
+        v = sm.get(f"mass_stepped_per_1000_{stage}")
+        return v if v is not None else sm.get("mass_drift_per_1000_spin_up" if stage == "spin_up"
+                                              else "mass_change_per_1000_loading")
+    mass = {r["id"]: {"spin_up": mass_of(r["summary"], "spin_up"), "loading": mass_of(r["summary"], "loading"),
+                      "ledger": "mass_stepped_per_1000_loading" in r["summary"]} for r in R.values()}
     f["6_fluid_mass_1e-10_per_1000"] = {
         "met": (all(v["spin_up"] is not None and v["spin_up"] <= 1e-10 and v["loading"] is not None and
                     v["loading"] <= 1e-10 for v in mass.values()) if mass else None), "per_run": mass}
@@ -408,8 +427,9 @@ def markdown(report):
              f"Command: `{report['command']}`", f"Load average before / after: {report['load_before']} / "
              f"{report['load_after']}; wall time {report['wall_time_s']:.0f} s on {report['jobs']} jobs.", "",
              "| run | dt | Rn [N] | dp/dx [Pa/m] | exit | wall [s] | first break eps | breaks @0.024 | "
-             "breaks end | produced @0.024 | produced end | max Mach | mass/1000 loading |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "breaks end | produced @0.024 | produced end | eps reached | max Mach | mass/1000 loading | "
+             "fluid steps' mass/1000 loading |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     def fmt(v, f="{:.4g}"):
         return "–" if v is None else f.format(v)
     for r in report["runs"]:
@@ -418,7 +438,8 @@ def markdown(report):
                      f"{'not run' if r['exit_code'] is None else r['exit_code']} | "
                      f"{fmt(r['wall_s'], '{:.0f}')} | {fmt(s.get('first_break_strain'))} | {fmt(s.get('breaks_at_0.024'))} | "
                      f"{fmt(s.get('breaks_end'))} | {fmt(s.get('produced_at_0.024'))} | {fmt(s.get('produced_end'))} | "
-                     f"{fmt(s.get('max_mach_run'))} | {fmt(s.get('mass_change_per_1000_loading'))} |")
+                     f"{fmt(s.get('strain_reached'))} | {fmt(s.get('max_mach_run'))} | "
+                     f"{fmt(s.get('mass_change_per_1000_loading'))} | {fmt(s.get('mass_stepped_per_1000_loading'))} |")
     for mode, f in report["findings"].items():
         lines += ["", f"## Findings, {mode} dt", "", "| finding | met | detail |", "|---|---|---|"]
         for k, v in f.items():
@@ -432,12 +453,15 @@ def markdown(report):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--resolution", default="coarse", choices=sorted(SCENES))
-    ap.add_argument("--dt", default="small", choices=["small", "paper", "both"])
+    ap.add_argument("--dt", default="div4", help="small, paper, divN (delta t / N) or both (small and paper)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--strain", type=float, default=0.03)
     ap.add_argument("--strengths", default="0.0078,0.039,0.078")
     ap.add_argument("--gradients", default="0.286,0.572,2.86")
     ap.add_argument("--mach-limit", type=float, default=0.3)
+    ap.add_argument("--force-averaging", type=int, default=2, choices=[1, 2],
+                    help="coupling.force_averaging of every run (default 2: the period-2 force mode near "
+                    "tau = 1/2, coupling/coupler.hpp; findings.md session 5)")
     ap.add_argument("--vtk-strain", type=float, default=0.003, help="VTK snapshots every this much strain")
     ap.add_argument("--runs", default="", help="comma-separated run ids (default: all)")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "sand_study"))
@@ -455,10 +479,20 @@ def main():
     height = scene["domain"]["size"][1]
     strain_rate = 2.0 * v / height  # both y walls move inward
     modes = ["small", "paper"] if a.dt == "both" else [a.dt]
+    def divisor(mode):
+        if mode == "small":
+            return SMALL_DT_FACTOR
+        if mode == "paper":
+            return 1.0
+        if re.fullmatch(r"div[0-9.]+", mode):
+            return float(mode[3:])
+        ap.error(f"--dt {mode}: expected small, paper, divN or both")
+    for mode in modes:
+        divisor(mode)
     os.makedirs(a.out, exist_ok=True)
     todo = []
     for mode in modes:
-        dt = dt0 / SMALL_DT_FACTOR if mode == "small" else dt0
+        dt = dt0 / divisor(mode)
         tau = 0.5 + (tau0 - 0.5) * dt / dt0  # the same dx = sqrt(3 nu dt / (tau - 1/2))
         for s, g in run_list(strengths, gradients):
             rid = run_id(s, g, mode)
@@ -467,6 +501,7 @@ def main():
             sets = [f"bonds.normal_strength={s}", f"bonds.shear_strength={s}", f"fluid.pressure_gradient=[{g},0]",
                     f"/loading/{LOADING_STAGE}/axial_strain={a.strain}", f"fluid.mach_limit={a.mach_limit}",
                     f"fluid.dt={dt!r}", f"fluid.tau={tau!r}", "/output/monitor_interval=0",
+                    f"coupling.force_averaging={a.force_averaging}",
                     f"/output/vtk_interval={a.vtk_strain / strain_rate!r}"]
             todo.append({"id": rid, "strength": s, "gradient": g, "dt": mode, "dt_s": dt, "tau": tau,
                          "out": os.path.join(a.out, rid), "sets": sets})

@@ -147,10 +147,10 @@ TEST(SandProduction, CoarseSpinUpSettlesTheFlux) {
   const auto& mass = r.m.at("fluid_mass_lattice");
   const double steps = r.m.at("step")[end1] - r.m.at("step")[begin1 + 1];
   const double drift = std::abs(mass[end1] - mass[begin1 + 1]) / mass[begin1 + 1] * 1000.0 / steps;
-  // Not asserted (meta.json: mass_drift_per_1000): measured 8.8e-7 per 1000 steps, 0 when the
-  // top and bottom walls do not bound the fluid: a leak where a wall body crosses the periodic
-  // seam under a driven flow, outside this case's code.
-  results().compare("spin-up: fluid mass drift per 1000 steps (relative)", drift, 0.0, "mass_drift_per_1000");
+  // meta.json: mass_drift_per_1000 (8.8e-7 while the loading walls bounded the fluid; 0 since they
+  // are DEM bodies only).
+  results().expect_against("spin-up: fluid mass drift per 1000 steps (relative)", drift, 0.0,
+                           "mass_drift_per_1000");
 }
 
 TEST(SandProduction, CoarseRunStaysBelowMachLimit) {
@@ -180,6 +180,49 @@ TEST(SandProduction, CoarseRunStaysBelowMachLimit) {
   for (const auto& [name, v] : timers.items()) results().inform("timer " + name, v.get<double>(), "s");
   results().inform("wall time (lbdem run, 2 threads)", r.summary["wall_time_s"].get<double>(), "s");
   results().inform("steps", r.summary["steps"].get<double>(), "steps");
+}
+
+// Issue 10 verification 6, the fluid mass: the monitors' ledger (sim/simulation.hpp) splits each
+// step's change of Σρ into what the mapping moved (covered nodes out, refilled nodes in: the
+// non-shell scheme changes the fluid's extent by design, SPEC.md §1.4) and what the fluid step
+// changed. The ledger must close row by row, and the fluid step must conserve the mass to 1e-10
+// relative per 1000 steps while nothing moves (the held spin-up); while the grains move (the
+// loading) its change is reported: eq. (16)'s moving-wall term is then a source.
+TEST(SandProduction, CoarseFluidMassLedger) {
+  const auto& r = coarse_run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* col : {"fluid_mass_mapped_lattice", "fluid_mass_stepped_lattice"})
+    ASSERT_TRUE(r.m.count(col)) << "monitor column " << col << " missing";
+  const auto& mass = r.m.at("fluid_mass_lattice");
+  const auto& mapped = r.m.at("fluid_mass_mapped_lattice");
+  const auto& stepped = r.m.at("fluid_mass_stepped_lattice");
+  const auto& step = r.m.at("step");
+  double worst = 0;  // rows are every step (the run's monitor_interval 0)
+  for (std::size_t i = 1; i < mass.size(); ++i)
+    worst = std::max(worst, std::abs(mass[i] - mass[i - 1] - mapped[i] - stepped[i]) / mass[i - 1]);
+  results().expect("mass ledger: |M_n - M_n-1 - mapped - stepped| / M, worst row", worst,
+                   "mass_ledger_closure");
+  // Per 1000 steps over a stage's rows [begin, end): the fluid steps' sum, and what the mapping moved.
+  auto per_1000 = [&](std::size_t begin, std::size_t end, const std::vector<double>& col) {
+    double sum = 0;
+    for (std::size_t i = begin; i < end; ++i) sum += col[i];
+    return std::abs(sum) / mass[begin] * 1000.0 / (step[end - 1] - step[begin] + 1);
+  };
+  // The spin-up's first step re-maps after the frozen stages (its second row): from the row after.
+  const std::size_t spin = first_row_of_stage(r, 2) + 2, load = first_row_of_stage(r, 3), end = mass.size();
+  ASSERT_LT(spin, load);
+  ASSERT_LT(load, end);
+  results().expect("spin-up (held): fluid steps' mass change per 1000 steps (relative)",
+                   per_1000(spin, load, stepped), "mass_conserved_per_1000");
+  // Compared, not asserted (meta.json: mass_conserved_per_1000): with the grains moving, eq. (16)'s
+  // moving-wall term 2 w_α ρ e_α·u_w / c_s² is a mass source of the fluid step by design.
+  results().compare("loading: fluid steps' mass change per 1000 steps (relative)",
+                    per_1000(load, end, stepped), 0.0, "mass_conserved_per_1000");
+  results().inform("spin-up (held): mass moved by the mapping per 1000 steps (relative)",
+                   per_1000(spin, load, mapped));
+  results().inform("loading: mass moved by covers and uncovers per 1000 steps (relative)",
+                   per_1000(load, end, mapped));
+  results().inform("loading: steps", step[end - 1] - step[load] + 1, "steps");
 }
 
 TEST(SandProduction, CoarseProducedGrainsAndBreaksAreConsistent) {

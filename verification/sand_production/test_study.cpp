@@ -1,12 +1,12 @@
 // Requirement (issue 10 items 3-4 and verification 1-6; paper §4.2, Figs. 10-13; SPEC.md §3):
 // one command, verification/sand_production/study.py, runs the paper's seven distinct runs
 // (three bond strengths at dp/dx = 2.86 Pa/m; 0.286 and 0.572 Pa/m for 0.0078 N and 0.078 N) on
-// the coarse scene with the small δt (the paper's δx/δt cannot hold Mach 0.1 through the bond
-// failure bursts: reference-data/sand_production/findings.md §3), in parallel, draws Figs.
-// 10-13 and evaluates the findings. Asserted: every run gets through the preparation into the
-// loading and the report holds each finding. Whether a run reaches the study's strain or stops
-// on the runtime Mach bound (exit 3; measured: every coarse run does, at strain 0.002-0.007,
-// findings.md session 3) is reported, as are the findings themselves — the paper's claims,
+// the coarse scene at δt/4 (τ = 0.53125: the paper's δx/δt cannot hold Mach 0.1 through the
+// bond failure bursts, reference-data/sand_production/findings.md §3) with force_averaging 2 (the
+// period-2 force mode near τ = ½, findings.md session 5), in parallel, draws Figs. 10-13 and
+// evaluates the findings. Asserted: every run gets through the preparation into the loading and
+// the report holds each finding. Whether a run reaches the study's strain or stops on the
+// runtime Mach bound (exit 3) is reported, as are the findings themselves — the paper's claims,
 // met or not (informative rows with the measured figures), never tuned to pass.
 #include <gtest/gtest.h>
 
@@ -26,9 +26,10 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
   ASSERT_NE(binary, nullptr) << "LBDEM_BINARY not set (ctest sets it)";
   const std::string root = LBDEM_SOURCE_DIR;
   const std::string out = Results::results_dir() + "/sand_production_study/coarse";
-  const std::string cmd =
-      "/usr/bin/python3 " + root + "/verification/sand_production/study.py --resolution coarse" +
-      " --dt small --jobs 2 --out " + out + " --lbdem " + binary + " > " + out + ".log 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + root +
+                          "/verification/sand_production/study.py --resolution coarse" +
+                          " --dt div4 --force-averaging 2 --jobs 2 --out " + out + " --lbdem " + binary +
+                          " > " + out + ".log 2>&1";
   std::system(("mkdir -p " + Results::results_dir() + "/sand_production_study").c_str());
   const int rc = std::system(cmd.c_str());
   res.inform("study.py exit status (0: every run reached the strain)", rc);
@@ -43,7 +44,8 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
     res.inform(id + ": wall time (nice, 1 thread, shared machine)", run["wall_s"].get<double>(), "s");
     for (const char* key :
          {"first_break_strain", "breaks_at_0.024", "breaks_end", "produced_at_0.024", "produced_end",
-          "max_mach_run", "max_grain_speed_loading", "mass_change_per_1000_loading", "strain_reached"})
+          "max_mach_run", "max_grain_speed_loading", "mass_change_per_1000_loading",
+          "mass_stepped_per_1000_spin_up", "mass_stepped_per_1000_loading", "strain_reached"})
       if (s.contains(key) && s[key].is_number()) res.inform(id + ": " + key, s[key].get<double>());
   }
   res.record("runs through the preparation into the loading", complete, double(report["runs"].size()), "all",
