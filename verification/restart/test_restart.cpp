@@ -60,11 +60,12 @@ TEST(Restart, SandProductionCoarseThroughTheHeldSpinUp) {
   // Issue 12 item 4's coupled scene with bonds: sand_production's coarse variant, restarted in
   // the middle of the held flow spin-up — after the excavation, so the checkpoint holds fewer
   // discs than the scene makes (DemSystem::remove_particles) — and run on into the loading
-  // stage. The flux window shortened to 0.1 s (the spin-up then ends at step 1951, not 2892)
-  // keeps the fast tier short; 49 steps of loading stay below the Mach bound at the paper's
-  // δx/δt (reference-data/sand_production/findings.md).
-  expect_identical("sand_production/sand_coarse", 2000, 1000,
-                   "sand_coarse 2000 = 1000 (held spin-up, excavated) + 1000 into the loading",
+  // stage. The flux window shortened to 0.1 s (the spin-up then ends at step 1295, not 1889;
+  // with the loading walls DEM-only since findings.md session 5) keeps the fast tier short; 49
+  // steps of loading stay below the Mach bound at the paper's δx/δt
+  // (reference-data/sand_production/findings.md).
+  expect_identical("sand_production/sand_coarse", 1344, 700,
+                   "sand_coarse 1344 = 700 (held spin-up, excavated) + 644 into the loading",
                    "--set /loading/2/flux_window=0.1");
 }
 
