@@ -460,8 +460,8 @@ def main():
     ap.add_argument("--gradients", default="0.286,0.572,2.86")
     ap.add_argument("--mach-limit", type=float, default=0.3)
     ap.add_argument("--force-averaging", type=int, default=2, choices=[1, 2],
-                    help="coupling.force_averaging of every run (default 2: the period-2 force mode near "
-                    "tau = 1/2, coupling/coupler.hpp; findings.md session 5)")
+                    help="coupling.force_averaging of every run (default 2, the coupling's default too: the "
+                    "period-2 force mode near tau = 1/2, coupling/coupler.hpp; findings.md session 5)")
     ap.add_argument("--vtk-strain", type=float, default=0.003, help="VTK snapshots every this much strain")
     ap.add_argument("--runs", default="", help="comma-separated run ids (default: all)")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "sand_study"))
