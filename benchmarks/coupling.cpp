@@ -2,7 +2,8 @@
 // closed 512 × 512 box, at 16, 32 and 64 δx per grain diameter (grains 1.25 d apart), on the
 // scene loader and Simulation as `lbdem run`. Counters, ms per LBM step from the Simulation's
 // phase timers: fluid_ms, mapping_ms (bodies → solid nodes, events, links and their
-// velocities), forces_ms (momentum exchange into the DEM loads), dem_ms, fluid_only_ms (the same
+// velocities), forces_ms (momentum exchange into the DEM loads), dem_ms, links (the boundary links of the
+// last step, what the link passes of mapping, fluid and forces run over), fluid_only_ms (the same
 // lattice without particles, run in the same benchmark), and coupling_overhead_ratio =
 // (mapping + forces) / fluid_only, the target of ≤ 0.1, and fluid_over_fluid_only, the target
 // of ≤ 1 (ci/perf_page.py renders them). BM_CoupledScene: the same counters for shipped scenes.
@@ -85,6 +86,7 @@ void run_pair(benchmark::State& state, lbdem::Simulation& sim, lbdem::Simulation
   state.counters["fluid_only_ms"] = only;
   state.counters["coupling_overhead_ratio"] = only > 0 ? (mapping + forces) / only : 0.0;
   state.counters["grains"] = double(sim.dem()->size());
+  state.counters["links"] = double(sim.fluid()->boundary_links().size());  // of the last step
   state.counters["fluid_over_fluid_only"] = only > 0 ? fluid / only : 0.0;
 }
 

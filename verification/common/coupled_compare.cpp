@@ -6,7 +6,8 @@ namespace lbdem::verify {
 bool same_coupled_state(Simulation& fast, Simulation& plain) {
   const auto *a = fast.coupler(), *b = plain.coupler();
   if (a->covered_last_map() != b->covered_last_map() || a->uncovered_last_map() != b->uncovered_last_map() ||
-      a->bodies().size() != b->bodies().size() || a->link_loads().size() != b->link_loads().size())
+      a->bodies().size() != b->bodies().size() || a->link_loads().size() != b->link_loads().size() ||
+      a->boundary_force()[0] != b->boundary_force()[0] || a->boundary_force()[1] != b->boundary_force()[1])
     return false;
   for (std::size_t i = 0; i < a->link_loads().size(); ++i) {
     const auto &la = a->link_loads()[i], &lb = b->link_loads()[i];

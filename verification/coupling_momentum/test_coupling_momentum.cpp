@@ -9,6 +9,7 @@
 //     background pressure force of the coupler included) against Sangani & Acrivos (1982),
 //     Table 1, at two resolutions.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -442,4 +443,48 @@ TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
   EXPECT_GT(events, 1000);  // the packing covers and uncovers nodes throughout
   results().inform("incremental map against the full rebuild: nodes covered + uncovered in 150 steps",
                    double(events));
+}
+
+// ------------------------------------------------------------------------------------------
+// collect over the owners map() kept (coupler.cpp, collect_by_owner), with map's parallel
+// loop on two threads, against the serial collect of the reference path (each link's owner
+// looked up again): 196 thrown, spinning discs of 12 δx between a floor and a side wall of the
+// DEM, enough links (> 16384) for the parallel loop to run. Loads, domain-wall force, links and
+// populations bit for bit (coupled_compare.hpp).
+TEST(CouplingMomentum, CollectByKeptOwnersOnTwoThreadsIsBitwiseTheSerialSum) {
+  const int n = 224, d = 12, per_side = 14;
+  json particles = json::array();
+  for (int k = 0; k < per_side * per_side; ++k)
+    particles.push_back(
+        {{"material", "grain"},
+         {"position", {(10.0 + 15.0 * (k % per_side)) * 1e-4, (10.0 + 15.0 * (k / per_side)) * 1e-4}},
+         {"radius", 0.5 * d * 1e-4},
+         {"velocity", {0.0015 * std::sin(1.3 * k), 0.0015 * std::cos(0.7 * k)}},
+         {"angular_velocity", 2.0 * std::sin(2.1 * k)}});
+  json j = {{"schema_version", 1},
+            {"name", "packing"},
+            {"domain", {{"size", {n * 1e-4, n * 1e-4}}}},
+            {"fluid", fluid_box(n, 0.8, "bgk", walls_all_round({0.0, 0.0}))},
+            {"solids",
+             {{"materials", {{"grain", material()}}},
+              {"particles", particles},
+              {"walls",
+               {{{"name", "floor"}, {"point", {0.0, 2.5e-4}}, {"normal", {0.0, 1.0}}, {"material", "grain"}},
+                {{"name", "side"}, {"point", {2.5e-4, 0.0}}, {"normal", {1.0, 0.0}}, {"material", "grain"}}}},
+              {"substeps", 1}}},
+            {"coupling", {{"aidun_correction", true}}},
+            {"stop", {{"steps", 10}}}};
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  lbdem::Simulation fast(scene_of(j)), plain(scene_of(j));
+  plain.coupler()->use_reference_mapping();
+  bool same = true;
+  for (int s = 0; s < 8 && same; ++s) {
+    fast.step(), plain.step();
+    same = lbdem::verify::same_coupled_state(fast, plain);
+    EXPECT_TRUE(same) << "step " << s;
+  }
+  EXPECT_GT(fast.fluid()->boundary_links().size(), 16384u);
+  EXPECT_NE(fast.coupler()->boundary_force()[0], 0.0);  // the domain walls' links were summed
+  omp_set_num_threads(threads);
 }

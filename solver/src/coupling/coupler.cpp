@@ -3,8 +3,10 @@
 #include "lbdem/coupling/coupler.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "lbdem/core/error.hpp"
 #include "lbdem/coupling/schemes.hpp"
@@ -97,16 +99,19 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   mapping_.map(bodies_, fluid_, params_.aidun_correction, impulse_loads_, step);
   if (partially_saturated_) solid_fraction_.map(bodies_, fluid_, partial_);
   // u_w of every link of the current geometry (boundary_links() rebuilds it after the
-  // events), for eq. (16) in the coming fluid step.
+  // events), for eq. (16) in the coming fluid step, and its owner for collect (link_owner_).
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   exchange_.velocity.resize(links.size());
+  link_owner_.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
 #pragma omp parallel for schedule(static) if (n > 16384)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const lbm::BoundaryLink& l = links[std::size_t(k)];
     Vec u_w = l.velocity;  // a domain wall: its side's velocity
+    link_owner_[std::size_t(k)] = kDomainWall;
     if (l.target == lbm::LinkTarget::Solid) {
       const int b = owner_of(l);
+      link_owner_[std::size_t(k)] = b < 0 ? kNoBody : b;
       // The fluid's solids inside the domain are the mapping's (b < 0 cannot happen).
       u_w = b < 0 ? Vec{0.0, 0.0}
                   : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
@@ -117,12 +122,9 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
 }
 
 template <class S>
-void Coupler::collect() {
-  // The scheme's δF per link, summed per body in link order (deterministic); eqs. (18)–(19)
-  // with the torque of δF about R applied at the link midpoint x_w.
+void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
   boundary_force_ = {0.0, 0.0};
-  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   for (std::size_t k = 0; k < links.size(); ++k) {
     const lbm::BoundaryLink& l = links[k];
     const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
@@ -136,6 +138,54 @@ void Coupler::collect() {
     bodies_.add(link_loads_[std::size_t(b)], b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
+}
+
+template <class S>
+void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
+  // collect_serial's adds in its order, bit for bit, with the owners map() found (no lookup
+  // per link) and each run of consecutive links of one body summed in registers (a body's
+  // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
+  std::fill(link_loads_.begin(), link_loads_.end(), Load{});
+  Vec wall{0.0, 0.0};
+  Load sum{};
+  std::int32_t run = kNoBody;  // the body whose load `sum` holds
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const std::int32_t b = link_owner_[k];
+    if (b == kNoBody) continue;
+    const lbm::BoundaryLink& l = links[k];
+    const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
+    if (b == kDomainWall) {
+      wall[0] += f[0];
+      wall[1] += f[1];
+      continue;
+    }
+    if (b != run) {
+      if (run >= 0) link_loads_[std::size_t(run)] = sum;
+      run = b;
+      sum = link_loads_[std::size_t(b)];
+    }
+    bodies_.add(sum, b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
+                l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+  }
+  if (run >= 0) link_loads_[std::size_t(run)] = sum;
+  boundary_force_ = wall;
+}
+
+template <class S>
+void Coupler::collect() {
+  // The scheme's δF per link, summed per body in link order (deterministic); eqs. (18)–(19)
+  // with the torque of δF about R applied at the link midpoint x_w.
+  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
+  if (link_owner_.size() != links.size()) {  // no map() since the list changed: owners afresh
+    link_owner_.resize(links.size());
+    for (std::size_t k = 0; k < links.size(); ++k)
+      link_owner_[k] = links[k].target == lbm::LinkTarget::DomainWall ? kDomainWall
+                                                                      : std::max(kNoBody, owner_of(links[k]));
+  }
+  if (serial_collect_)
+    collect_serial<S>(links);
+  else
+    collect_by_owner<S>(links);
   if constexpr (S::needs_solid_fraction) {
     // The node forces per owning disc in node order (deterministic), torque about R at the
     // node (coupling/psm/scheme.hpp).

@@ -95,11 +95,13 @@ class Coupler {
   void save(ArchiveWriter& w) const;
   void load(ArchiveReader& r, const dem::DemSystem& dem);
 
-  /// The plain reference path: every map marks all bodies and the fluid rebuilds its runs and
-  /// links from the whole lattice (the incremental map is tested against it).
+  /// The plain reference path: every map marks all bodies, the fluid rebuilds its runs and
+  /// links from the whole lattice, and collect sums the links in one serial pass (the
+  /// incremental map and the collect by kept owners are tested against it).
   void use_reference_mapping() {
     mapping_.set_incremental(false);
     fluid_.set_incremental_geometry(false);
+    serial_collect_ = true;
   }
 
   // ---- introspection (tests, monitors), lattice units. Per body: discs first (body i is
@@ -125,7 +127,17 @@ class Coupler {
  private:
   template <class S>
   void collect();
+  // collect's two paths, the same adds in the same order: one serial pass looking each
+  // link's owner up (the reference), and one over the owners map() kept (link_owner_).
+  template <class S>
+  void collect_serial(const std::vector<lbm::BoundaryLink>& links);
+  template <class S>
+  void collect_by_owner(const std::vector<lbm::BoundaryLink>& links);
   int owner_of(const lbm::BoundaryLink& l) const;  // the body owning a Solid link's node
+  /// Per link of the current list, from map(): its body, kNoBody or kDomainWall.
+  static constexpr std::int32_t kNoBody = -1, kDomainWall = -2;
+  std::vector<std::int32_t> link_owner_;
+  bool serial_collect_ = false;
 
   lbm::Fluid& fluid_;
   lbm::LinkExchange exchange_;
