@@ -15,6 +15,7 @@
 // the overtaking time and the convergence of the event times.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include "dkt_events.hpp"
 #include "fit.hpp"
 #include "lbdem/core/error.hpp"
+#include "lbdem/lattice/d2q9.hpp"
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
 #include "reference.hpp"
@@ -208,4 +210,47 @@ TEST(DktUhlmann2005, Convergence) {
   r.inform("kissing time: change d = 32 -> 48 (" + scheme() + ")", kiss[1] - kiss[0], "s");
   r.inform("overtaking time: change d = 32 -> 48 (" + scheme() + ")", overtake[1] - overtake[0], "s");
   r.inform("trailing u_max: change d = 32 -> 48 (" + scheme() + ")", umax[1] - umax[0], "m/s");
+}
+
+// Two discs whose solid nodes touch (no fluid node between them) in fluid at rest, without
+// gravity: the hydrodynamic load the coupler hands the DEM (momentum exchange, impulses and the
+// rest pressure on the lacking links, coupling/lacking_links.hpp) is zero up to round-off, as
+// in the continuum, where the contact is a point. Without the lacking links' share the rest
+// pressure ρ0 c_s² on the rest of each surface pushes the discs together with ρ0 c_s² times the
+// contact length: in the DKT at d = 32 that was 1.8 lattice units (90 buoyant weights), which
+// closed the gap and stopped the run on the Mach bound (findings.md). Vertical and diagonal
+// contacts, gaps of 0.3 δx between the hydraulic surfaces.
+TEST(DktUhlmann2005, TouchingDiscsAtRestFeelNoForce) {
+  const double dx = 7.8125e-5, r = kRadius;
+  struct Config {
+    const char* name;
+    double nx, ny;  // unit vector from the lower disc to the upper one
+  };
+  for (const Config c : {Config{"vertical", 0.0, 1.0}, Config{"diagonal", std::sqrt(0.5), std::sqrt(0.5)}}) {
+    const double sep = 2.0 * r + 0.3 * dx, x0 = 0.01, y0 = 0.03;
+    char p0[128], p1[128];
+    std::snprintf(p0, sizeof p0, "solids.particles.0.position=[%.17g,%.17g]", x0 + c.nx * sep,
+                  y0 + c.ny * sep);
+    std::snprintf(p1, sizeof p1, "solids.particles.1.position=[%.17g,%.17g]", x0, y0);
+    const auto scene = lbdem::load_scene_file(
+        lbdem::verify::case_scene("dkt", "dkt_uhlmann2005"),
+        {p0, p1, "solids.gravity=[0,0]", "stop.time=1e-4", "coupling.scheme=bounce_back_non_shell"});
+    lbdem::Simulation sim(scene);
+    sim.step();
+    const auto* cp = sim.coupler();
+    const double scale = lbdem::lbm::d2q9::cs2 * 2.0 * cp->bodies()[0].radius;  // ρ0 c_s² d
+    double total = 0.0, links = 0.0;
+    for (int b = 0; b < 2; ++b) {
+      const auto &l = cp->link_loads()[std::size_t(b)], &i = cp->impulse_loads()[std::size_t(b)];
+      const auto e = cp->lacking_link_load(b);
+      links = std::max(links, std::hypot(l.fx, l.fy) / scale);
+      total = std::max(total, std::hypot(l.fx + i.fx + e.fx, l.fy + i.fy + e.fy) / scale);
+      total = std::max(total, std::abs(l.torque + i.torque + e.torque) / (scale * cp->bodies()[0].radius));
+    }
+    const std::string tag = std::string(" (") + c.name + " contact, gap 0.3 dx)";
+    results().inform("touching discs at rest: momentum exchange alone / (rho0 cs^2 d)" + tag, links);
+    results().expect("touching discs at rest: |hydrodynamic load| / (rho0 cs^2 d)" + tag, total,
+                     "touching_rest_force");
+    EXPECT_GT(links, 1e-3) << "the discs' solid nodes do not touch: the test tests nothing";
+  }
 }

@@ -121,6 +121,7 @@ void Coupler::collect() {
   // The scheme's δF per link, summed per body in link order (deterministic); eqs. (18)–(19)
   // with the torque of δF about R applied at the link midpoint x_w.
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
+  lacking_.reset(bodies_.size());
   boundary_force_ = {0.0, 0.0};
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   for (std::size_t k = 0; k < links.size(); ++k) {
@@ -133,6 +134,7 @@ void Coupler::collect() {
     }
     const int b = owner_of(l);
     if (b < 0) continue;
+    lacking_.add(bodies_, b, l);
     bodies_.add(link_loads_[std::size_t(b)], b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
@@ -163,6 +165,11 @@ void Coupler::apply(dem::DemSystem& dem) {
     const Load& c = impulse_loads_[std::size_t(b)];
     const Load& d = background_loads_[k];
     Load now{a.fx + c.fx + d.fx, a.fy + c.fy + d.fy, a.torque + c.torque};
+    // The rest pressure on the links the disc lacks where it touches another solid
+    // (lacking_links.hpp): +0.0 unless it touches one, so that the sum above stays bit for bit.
+    const Load e = lacking_.load(bodies_, b);
+    if (e.fx != 0.0 || e.fy != 0.0 || e.torque != 0.0)
+      now = {now.fx + e.fx, now.fy + e.fy, now.torque + e.torque};
     if (params_.force_averaging == 2) {
       // Mean of this step's and the last step's load (the first step has no last one). Over a
       // run the body receives the same impulse, half a step later.

@@ -42,6 +42,7 @@
 
 #include "lbdem/coupling/background_pressure.hpp"
 #include "lbdem/coupling/bodies.hpp"
+#include "lbdem/coupling/lacking_links.hpp"
 #include "lbdem/coupling/mapping.hpp"
 #include "lbdem/coupling/params.hpp"
 #include "lbdem/coupling/solid_fraction.hpp"
@@ -112,6 +113,9 @@ class Coupler {
   const std::vector<Load>& impulse_loads() const { return impulse_loads_; }
   /// Background-pressure force ρ0 V (a_f − g) per particle (constant).
   const std::vector<Load>& background_loads() const { return background_loads_; }
+  /// The rest pressure on the links body b lacks in the last fluid step (lacking_links.hpp),
+  /// added to its load by apply(); zero for a wall and for a disc that touches no solid.
+  Load lacking_link_load(int b) const { return lacking_.load(bodies_, b); }
   /// Momentum exchange of the last fluid step on the domain's own bounce-back sides.
   Vec boundary_force() const { return boundary_force_; }
   std::int64_t covered_last_map() const { return mapping_.covered(); }
@@ -139,6 +143,7 @@ class Coupler {
   bool partially_saturated_ = false;  // the scheme needs the solid fraction
   SolidFraction solid_fraction_;
   lbm::PartialSaturation partial_;
+  LackingLinks lacking_;  // per-disc link sums of the last collect
   std::vector<Load> link_loads_, impulse_loads_, background_loads_, last_loads_, buoyancy_loads_;
   Vec boundary_force_{0.0, 0.0};
 };

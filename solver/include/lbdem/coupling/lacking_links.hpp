@@ -1,0 +1,47 @@
+#pragma once
+// The rest pressure on the links a disc lacks (eqs. 17–19 relative to the rest state). The
+// momentum exchange δF = e_α (f̃_α + f_ᾱ) (eq. 17) carries the full pressure ρ c_s², not only
+// its deviation: at rest each link gives 2 w_α ρ0 e_α. Over a body all of whose boundary links
+// are present that part sums to zero exactly — for any node set S the links in e_α and in −e_α
+// are equally many (|S| − |S ∩ (S + e_α)| each), and their positions differ along e_α only, so
+// neither force nor torque (eqs. 18–19) remains. A disc whose solid nodes touch another body's,
+// a wall's or the lattice's edge has no links there: the rest pressure on the rest of its
+// surface then pushes it against the other solid with ρ0 c_s² times the length of the contact
+// (measured in verification/dkt: two discs of 32 δx closing to a gap below 1 δx receive ±1.8
+// lattice units, 90 buoyant weights, towards each other, and the squeeze flow that follows stops
+// the run on the Mach bound). The continuum has no such force: the contact of two discs is a
+// point. This struct restores the rest pressure on the lacking links, the load
+//   F = −Σ_links 2 w_α ρ0 e_α,   T = −Σ_links (x_w − R) × 2 w_α ρ0 e_α   (ρ0 = 1),
+// from integer sums per direction (link counts n_α and Σ (2 x_f + e_α) about a node next to
+// R), combined as n_α − n_ᾱ and Σ_α − Σ_ᾱ before any rounding: for a disc with all its links
+// both are 0 exactly and the load is +0.0, so runs without contacts stay bit for bit. Two
+// touching discs get equal and opposite loads (the lacking links of one are the other's, reversed).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "lbdem/coupling/bodies.hpp"
+#include "lbdem/lattice/geometry.hpp"
+
+namespace lbdem::coupling {
+
+class LackingLinks {
+ public:
+  /// Clears the sums for `bodies` bodies.
+  void reset(int bodies);
+  /// Counts link `l` (a Solid link) of disc b.
+  void add(const Bodies& bodies, int b, const lbm::BoundaryLink& l);
+  /// The rest-pressure load on disc b's lacking links (lattice units; zero for a wall).
+  Load load(const Bodies& bodies, int b) const;
+
+ private:
+  struct Sums {
+    std::array<std::int64_t, 9> n{};         // links per direction α
+    std::array<std::int64_t, 9> px{}, py{};  // Σ (2 (x_f − A) + e_α), A the anchor node
+    int ax = 0, ay = 0;                      // the anchor: the node at floor(R)
+    bool anchored = false;
+  };
+  std::vector<Sums> sums_;
+};
+
+}  // namespace lbdem::coupling
