@@ -5,3 +5,5 @@ lbdem_add_case(NAME dkt_uhlmann2005 SOURCES test_dkt.cpp LABELS fast coupled TIM
   FILTER "-*Convergence*")
 lbdem_add_case(NAME dkt_uhlmann2005_convergence SOURCES test_dkt.cpp LABELS slow TIMEOUT 7200 TARGET verify_dkt
   FILTER "*Convergence*")
+add_executable(probe_dkt probe/probe_gap.cpp)
+target_link_libraries(probe_dkt PRIVATE lbdem_verify lbdem_warnings)
