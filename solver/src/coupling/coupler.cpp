@@ -148,6 +148,7 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   // per link) and each run of consecutive links of one body summed in registers (a body's
   // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
+  lacking_.reset(bodies_.size());
   Vec wall{0.0, 0.0};
   Load sum{};
   std::int32_t run = kNoBody;  // the body whose load `sum` holds
@@ -161,6 +162,7 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
       wall[1] += f[1];
       continue;
     }
+    lacking_.add(bodies_, b, l);  // integer link counts (lacking_links.hpp): order-free
     if (b != run) {
       if (run >= 0) link_loads_[std::size_t(run)] = sum;
       run = b;
