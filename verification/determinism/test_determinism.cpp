@@ -1,7 +1,11 @@
 // Requirement (issue 12 item 6, SPEC.md §6): the same scene run through `lbdem run` on 1 and on
 // 2 OpenMP threads writes byte-identical monitors.csv — for a coupled LBM-DEM scene with bonds
-// (scenes/sand_production.json) and a DEM scene with servo-controlled walls
-// (verification/biaxial/scenes/biaxial_quick.json). Short runs (--set /stop/steps), every step monitored.
+// whose grains the flow carries (verification/restart/scenes/restart_coupled.json: 20 frozen
+// steps, then coupled steps that cover and uncover nodes every few steps), the paper-resolution
+// sand scene's first steps (scenes/sand_production.json: since its preparation starts with a
+// frozen consolidation, these are DEM steps of its 447 bonded grains), and a DEM scene with
+// servo-controlled walls (verification/biaxial/scenes/biaxial_quick.json). Short runs
+// (--set /stop/steps), every step monitored.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -51,6 +55,10 @@ void expect_identical(const std::string& scene, int steps) {
 }
 
 TEST(Determinism, CoupledSceneWithBondsOneAndTwoThreads) {
+  expect_identical("verification/restart/scenes/restart_coupled", 400);
+}
+
+TEST(Determinism, SandProductionFirstStepsOneAndTwoThreads) {
   expect_identical("scenes/sand_production", 40);
 }
 
