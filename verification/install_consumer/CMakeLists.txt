@@ -4,5 +4,5 @@
 # include path) and checks what the consumer prints.
 add_test(NAME install_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work
-          ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND})
+          ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CXX_COMPILER} ${CMAKE_COMMAND} "${CMAKE_CXX_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES LABELS fast TIMEOUT 180)

@@ -3,9 +3,12 @@
 # project CONSUMER against that prefix only, runs it on CONSUMER/channel.json and checks the
 # printed lattice parameters against the values the scene implies:
 #   δx = 1 mm / 32 = 3.125e-5 m, δt = (τ − ½) δx² / (3ν) = 0.1 · δx² / ν = 9.765625e-5 s.
-# usage: run.sh BUILD WORK CONSUMER CXX CMAKE
+# usage: run.sh BUILD WORK CONSUMER CXX CMAKE [CXX_FLAGS]
+# CXX_FLAGS: the build's own CMAKE_CXX_FLAGS, so that a consumer of an instrumented build (the
+# asan-ubsan preset, ci/sanitize.sh) compiles and links with the same sanitizer runtime; without
+# them the installed static library's __asan_*/__ubsan_* references are undefined at link.
 set -euo pipefail
-build="$1" work="$2" consumer="$3" cxx="$4" cmake="$5"
+build="$1" work="$2" consumer="$3" cxx="$4" cmake="$5" cxx_flags="${6:-}"
 rm -rf "$work" && mkdir -p "$work"
 t0=$(date +%s.%N)
 "$cmake" --install "$build" --prefix "$work/prefix" >"$work/install.log"
@@ -16,7 +19,7 @@ config="$(find "$work/prefix" -name lbdemConfig.cmake | head -1)"
 [ -n "$config" ] || { echo "FAIL: no lbdemConfig.cmake installed"; exit 1; }
 # Only the prefix on the search path, so the consumer cannot pick up the build tree.
 "$cmake" -S "$consumer" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON >"$work/configure.log" \
+  -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON >"$work/configure.log" \
   || { cat "$work/configure.log"; echo "FAIL: find_package(lbdem) against the prefix"; exit 1; }
 "$cmake" --build "$work/build" >"$work/build.log" 2>&1 || { cat "$work/build.log"; echo "FAIL: consumer build"; exit 1; }
 out="$("$work/build/consumer" "$consumer/channel.json")"
