@@ -124,7 +124,6 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
 template <class S>
 void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  lacking_.reset(bodies_.size());
   boundary_force_ = {0.0, 0.0};
   for (std::size_t k = 0; k < links.size(); ++k) {
     const lbm::BoundaryLink& l = links[k];
@@ -148,7 +147,6 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   // per link) and each run of consecutive links of one body summed in registers (a body's
   // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  lacking_.reset(bodies_.size());
   Vec wall{0.0, 0.0};
   Load sum{};
   std::int32_t run = kNoBody;  // the body whose load `sum` holds
@@ -186,6 +184,7 @@ void Coupler::collect() {
       link_owner_[k] = links[k].target == lbm::LinkTarget::DomainWall ? kDomainWall
                                                                       : std::max(kNoBody, owner_of(links[k]));
   }
+  lacking_.reset(bodies_.size());  // both paths count the lacking links (lacking_links.hpp)
   if (serial_collect_)
     collect_serial<S>(links);
   else
