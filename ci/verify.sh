@@ -3,7 +3,7 @@
 # cases (label fast by default; --full adds the slow studies) and renders report/REPORT.md with
 # its plots from the results the cases wrote. --coupling NAME runs the coupled cases (ctest label
 # coupled) for the one coupling scheme NAME (coupling.scheme of a scene: bounce_back_non_shell,
-# galilean_invariant, psm): the cases read it from LBDEM_COUPLING_SCHEME (coupling_schemes,
+# galilean_invariant, psm, ladd_shell): the cases read it from LBDEM_COUPLING_SCHEME (coupling_schemes,
 # cylinder_dfg, settling).
 # For CI pipelines it also writes report/results.json (every figure of every case, see
 # ci/report.py) and report/junit.xml (ctest --output-junit, one testcase per ctest test). It exits

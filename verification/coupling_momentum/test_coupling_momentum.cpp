@@ -401,7 +401,10 @@ TEST(CouplingMomentum, PeriodicCylinderArrayMatchesSanganiAcrivos) {
 // plain reference (every body marked again, runs and links from the whole lattice): a packing
 // of free discs, thrown and spinning, falling onto a DEM wall that bounds the fluid, covering
 // and uncovering nodes every step. Owners, links, loads and populations must agree bit for bit.
-TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
+// With ladd_shell the discs' nodes stay fluid and change zone (their shell links both ways), the
+// floor's nodes stay solid: the zones go through the same incremental update.
+namespace {
+void incremental_against_full(const std::string& scheme) {
   const int n = 64;
   json particles = json::array();
   const double pos[6][2] = {{14.3e-4, 40.7e-4}, {30.1e-4, 44.2e-4}, {47.6e-4, 39.9e-4},
@@ -424,7 +427,7 @@ TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
         {"walls",
          {{{"name", "floor"}, {"point", {0.0, 6.3e-4}}, {"normal", {0.0, 1.0}}, {"material", "grain"}}}},
         {"substeps", 2}}},
-      {"coupling", {{"aidun_correction", true}}},
+      {"coupling", {{"scheme", scheme}, {"aidun_correction", true}}},
       {"stop", {{"steps", 10}}}};
   lbdem::Simulation fast(scene_of(j)), plain(scene_of(j));
   plain.coupler()->use_reference_mapping();
@@ -441,8 +444,17 @@ TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
   const auto& pb = plain.dem()->particles();
   for (std::size_t i = 0; i < pa.x.size(); ++i) EXPECT_EQ(pa.x[i], pb.x[i]) << i;
   EXPECT_GT(events, 1000);  // the packing covers and uncovers nodes throughout
-  results().inform("incremental map against the full rebuild: nodes covered + uncovered in 150 steps",
+  const std::string which = scheme == "ladd_shell" ? " (ladd_shell: zone changes)" : "";
+  results().inform("incremental map against the full rebuild" + which + ": nodes covered + uncovered in 150 steps",
                    double(events));
+}
+}  // namespace
+
+TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
+  incremental_against_full("bounce_back_non_shell");
+}
+TEST(CouplingMomentum, IncrementalZonesOfLaddShellAreBitwiseTheFullRebuild) {
+  incremental_against_full("ladd_shell");
 }
 
 // ------------------------------------------------------------------------------------------

@@ -7,7 +7,7 @@ lbdem_add_case(NAME coupling_schemes SOURCES test_psm_kernel.cpp test_coupling_s
 # The square array for c = 0.05 … 0.5 (issue 9 Verification 4), one ctest test per scheme: the 32-
 # and 64-node cells in the fast tier, with the staircase's share of the bounce-back error; the
 # bounce-back schemes' 128-node cell in the slow tier.
-foreach(scheme bounce_back_non_shell galilean_invariant psm)
+foreach(scheme bounce_back_non_shell galilean_invariant psm ladd_shell)
   lbdem_add_case(NAME coupling_schemes_drag_${scheme} TARGET verify_coupling_schemes LABELS fast coupled
                  TIMEOUT 300 FILTER "*SquareArray.Sweep/${scheme}")
 endforeach()

@@ -67,7 +67,7 @@ json fluid(double tau, const std::string& op, const json& boundaries) {
 // ------------------------------------------------------------------------------------------
 TEST(CouplingSchemes, MomentumBalancePerScheme) {
   // A DEM wall bounds the fluid at the bottom (a body with bounce-back links in every scheme).
-  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm"})) {
+  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"})) {
     const int n = 48;
     json j = {
         {"schema_version", 1},
@@ -106,7 +106,7 @@ TEST(CouplingSchemes, MomentumBalancePerScheme) {
     }
     const std::string label =
         "moving disc over a DEM wall (" + scheme + "): max |ΔP_fluid + ΣF_bodies + F_sides| / Σ|F|";
-    if (scheme == "psm" || scheme == "bounce_back_non_shell")
+    if (scheme == "psm" || scheme == "bounce_back_non_shell" || scheme == "ladd_shell")
       results().expect(label, worst, "balance_residual");
     else
       results().inform(label + " (not a conservation law)", worst);
@@ -149,7 +149,7 @@ TEST(CouplingSchemes, GalileanInvarianceTable) {
   const int steps = int(ref().value("galilean_steps"));
   std::vector<double> index, at_rest, moving, with_stream;
   int k = 0;
-  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm"})) {
+  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"})) {
     const double a = mean_force(scheme, u, 0.0, steps);   // disc at rest, stream u
     const double b = mean_force(scheme, 0.0, -u, steps);  // fluid at rest, disc −u
     const double c = mean_force(scheme, u, u, steps);     // disc moving with the stream
@@ -213,8 +213,13 @@ TEST(CouplingSchemes, SettlingDiscForceNoise) {
   const int steps = int(ref().value("settling_steps")), window = int(ref().value("settling_window"));
   const Settling psm = settle("psm", steps, window);
   const Settling plain = settle("bounce_back_non_shell", steps, window);
+  const Settling ladd = settle("ladd_shell", steps, window);
   ASSERT_TRUE(psm.finished) << "the psm settling run failed";
   ASSERT_TRUE(plain.finished);
+  ASSERT_TRUE(ladd.finished) << "the ladd_shell settling run failed";
+  results().inform("settling disc (ladd_shell): fall over " + std::to_string(steps) + " steps", ladd.fall, "δx");
+  results().inform("settling disc (ladd_shell): std/mean of F_y over the window / the non-shell scheme's",
+                   ladd.noise / plain.noise);
   for (const double f : psm.force) ASSERT_TRUE(std::isfinite(f));
   results().inform("settling disc (psm): fall over " + std::to_string(steps) + " steps", psm.fall, "δx");
   results().inform("settling disc (bounce_back_non_shell): fall over " + std::to_string(steps) + " steps",

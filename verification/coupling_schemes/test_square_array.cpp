@@ -189,5 +189,5 @@ TEST_P(SquareArray, Staircase) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, SquareArray,
-                         ::testing::Values("bounce_back_non_shell", "galilean_invariant", "psm"),
+                         ::testing::Values("bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });

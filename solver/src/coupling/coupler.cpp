@@ -32,9 +32,8 @@ Coupler::Coupler(const CouplingParams& params, const BodySetup& bodies, const Ba
   if (bodies_.box().any()) fluid_.set_periodic_bodies(bodies_.box().periodic);
   const bool registered = Schemes::with(params_.scheme, [&](auto scheme) {
     using S = decltype(scheme);
-    static_assert(!S::keeps_interior_fluid,
-                  "the coupler does not yet provide the interior fluid (coupling/README.md)");
     partially_saturated_ = S::needs_solid_fraction;
+    interior_fluid_ = S::keeps_interior_fluid;
     collect_ = &Coupler::collect<S>;
   });
   if (!registered)
@@ -44,6 +43,7 @@ Coupler::Coupler(const CouplingParams& params, const BodySetup& bodies, const Ba
     mapping_.set_solid_discs(false);
     fluid_.set_partial_saturation(&partial_);
   }
+  if (interior_fluid_) mapping_.set_interior_discs(true);
   set_bodies(bodies, dem);
   // The batch link exchange: map() writes u_w per link, the fluid step returns both
   // populations per link, apply() sums them per body.
@@ -57,6 +57,12 @@ void Coupler::set_bodies(const BodySetup& bodies, const dem::DemSystem& dem) {
   background_loads_ =
       background_pressure_loads(background_, bodies.hydraulic_radius, units_, !partially_saturated_);
   buoyancy_loads_ = background_pressure_loads(background_, bodies.hydraulic_radius, units_, false);
+  if (interior_fluid_) {
+    // Ladd's shell (coupling/ladd_shell/scheme.hpp): the body force reaches the disc through
+    // its interior fluid, and the buoyancy is in its reduced mass m − ρf V.
+    std::fill(background_loads_.begin(), background_loads_.end(), Load{});
+    std::fill(buoyancy_loads_.begin(), buoyancy_loads_.end(), Load{});
+  }
   const auto n = std::size_t(bodies_.size());
   link_loads_.assign(n, Load{});
   impulse_loads_.assign(n, Load{});
@@ -75,7 +81,7 @@ void Coupler::remove_bodies(const std::vector<std::uint8_t>& removed, const Body
   }
   mapping_.release(new_index, fluid_, bodies_.box());
   set_bodies(bodies, dem);
-  initialise(dem);
+  start(dem);  // the survivors' interior fluid (Ladd) keeps its state
 }
 
 int Coupler::owner_of(const lbm::BoundaryLink& l) const {
@@ -89,6 +95,23 @@ int Coupler::owner_of(const lbm::BoundaryLink& l) const {
 }
 
 void Coupler::initialise(const dem::DemSystem& dem) {
+  start(dem);
+  if (interior_fluid_) {
+    // Ladd's shell: the interior fluid starts in the body's rigid motion, f^eq(ρ, U + ω × (x − R))
+    // at each node's own density (as a refill would, eqs. 22 without the impulse). Left as it
+    // was, a disc at rest in a stream would first brake the stream it encloses, a spurious load
+    // of ρ V u spread over the interior's relaxation (measured +16 % on the mean drag of
+    // coupling_schemes' Galilean case over 300 steps).
+    for (int y = 0; y < fluid_.ny(); ++y)
+      for (int x = 0; x < fluid_.nx(); ++x) {
+        const std::int32_t b = mapping_.owner(x, y);
+        if (b == Mapping::kNone || bodies_[b].shape != Bodies::Shape::Disc) continue;
+        fluid_.set_equilibrium(x, y, fluid_.density(x, y), bodies_.velocity(b, x, y));
+      }
+  }
+}
+
+void Coupler::start(const dem::DemSystem& dem) {
   map(dem, 0);
   std::fill(impulse_loads_.begin(), impulse_loads_.end(), Load{});
   have_last_ = false;
@@ -107,18 +130,33 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
 #pragma omp parallel for schedule(static) if (n > 16384)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const lbm::BoundaryLink& l = links[std::size_t(k)];
-    Vec u_w = l.velocity;  // a domain wall: its side's velocity
-    link_owner_[std::size_t(k)] = kDomainWall;
-    if (l.target == lbm::LinkTarget::Solid) {
-      const int b = owner_of(l);
-      link_owner_[std::size_t(k)] = b < 0 ? kNoBody : b;
-      // The fluid's solids inside the domain are the mapping's (b < 0 cannot happen).
-      u_w = b < 0 ? Vec{0.0, 0.0}
-                  : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                                     l.y + 0.5 * lbm::d2q9::ey[l.direction]);
-    }
-    exchange_.velocity[std::size_t(k)] = u_w;
+    const std::int32_t b = link_owner(l);
+    link_owner_[std::size_t(k)] = b;
+    // A domain wall: its side's velocity. The fluid's solids inside the domain are the
+    // mapping's (kNoBody cannot happen).
+    exchange_.velocity[std::size_t(k)] =
+        b == kDomainWall ? l.velocity
+        : b == kNoBody   ? Vec{0.0, 0.0}
+                         : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
+                                            l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
+}
+
+std::int32_t Coupler::link_owner(const lbm::BoundaryLink& l) const {
+  if (l.target == lbm::LinkTarget::DomainWall) return kDomainWall;
+  if (l.target == lbm::LinkTarget::Shell) {
+    // The body whose surface the population meets first: the one it starts inside (an inner
+    // link), else the one it enters (an outer link).
+    const std::int32_t inside = mapping_.owner(l.x, l.y);
+    if (inside != Mapping::kNone) return inside;
+  }
+  return std::max(kNoBody, std::int32_t(owner_of(l)));
+}
+
+void Coupler::derive_link_owners() {
+  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
+  link_owner_.resize(links.size());
+  for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
 }
 
 template <class S>
@@ -133,9 +171,9 @@ void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
       boundary_force_[1] += f[1];
       continue;
     }
-    const int b = owner_of(l);
+    const int b = link_owner(l);
     if (b < 0) continue;
-    lacking_.add(bodies_, b, l);
+    if constexpr (!S::keeps_interior_fluid) lacking_.add(bodies_, b, l);
     bodies_.add(link_loads_[std::size_t(b)], b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
@@ -160,7 +198,9 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
       wall[1] += f[1];
       continue;
     }
-    lacking_.add(bodies_, b, l);  // integer link counts (lacking_links.hpp): order-free
+    // Integer link counts (lacking_links.hpp): order-free. A shell has the rest pressure of
+    // both sides on every link, so it lacks none.
+    if constexpr (!S::keeps_interior_fluid) lacking_.add(bodies_, b, l);
     if (b != run) {
       if (run >= 0) link_loads_[std::size_t(run)] = sum;
       run = b;
@@ -177,14 +217,12 @@ template <class S>
 void Coupler::collect() {
   // The scheme's δF per link, summed per body in link order (deterministic); eqs. (18)–(19)
   // with the torque of δF about R applied at the link midpoint x_w.
+  // link_owner_ belongs to the current list: map() derives it with every list it makes, and
+  // load() with the restored one (derive_link_owners).
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
-  if (link_owner_.size() != links.size()) {  // no map() since the list changed: owners afresh
-    link_owner_.resize(links.size());
-    for (std::size_t k = 0; k < links.size(); ++k)
-      link_owner_[k] = links[k].target == lbm::LinkTarget::DomainWall ? kDomainWall
-                                                                      : std::max(kNoBody, owner_of(links[k]));
-  }
-  lacking_.reset(bodies_.size());  // both paths count the lacking links (lacking_links.hpp)
+  if (link_owner_.size() != links.size())
+    throw std::logic_error("Coupler::collect: the link owners were not derived for the current link list");
+  lacking_.reset(bodies_);  // both paths count the lacking links (lacking_links.hpp)
   if (serial_collect_)
     collect_serial<S>(links);
   else

@@ -82,6 +82,7 @@ void Coupler::load(ArchiveReader& r, const dem::DemSystem& dem) {
   // The body list of the restored DEM state: the next map (always the first thing a step does
   // with it) takes it from the DEM again in any case.
   bodies_.update(dem);
+  derive_link_owners();  // of the link list the fluid restored (its load() runs first)
 }
 
 }  // namespace lbdem::coupling

@@ -8,8 +8,11 @@
 
 namespace lbdem::coupling {
 
-void LackingLinks::reset(int bodies) {
-  sums_.assign(std::size_t(bodies), Sums{});
+void LackingLinks::reset(const Bodies& bodies) {
+  sums_.assign(std::size_t(bodies.size()), Sums{});
+  const dem::PeriodicBox& box = bodies.box();
+  for (std::size_t axis = 0; axis < 2; ++axis)
+    period_[axis] = box.periodic[axis] ? std::int64_t(std::lround(box.length[axis])) : 0;
 }
 
 void LackingLinks::add(const Bodies& bodies, int b, const lbm::BoundaryLink& l) {
@@ -23,10 +26,9 @@ void LackingLinks::add(const Bodies& bodies, int b, const lbm::BoundaryLink& l) 
   }
   // x_f − A as the minimum image on a periodic axis (a disc is smaller than half a period,
   // bodies.hpp), in integers.
-  const dem::PeriodicBox& box = bodies.box();
   auto image = [&](int axis, std::int64_t v) {
-    if (!box.periodic[std::size_t(axis)]) return v;
-    const auto n = std::int64_t(std::lround(box.length[std::size_t(axis)]));
+    const std::int64_t n = period_[std::size_t(axis)];
+    if (n == 0) return v;
     return v > n / 2 ? v - n : (v < -n / 2 ? v + n : v);
   };
   const std::int64_t dx = image(0, l.x - s.ax), dy = image(1, l.y - s.ay);

@@ -80,6 +80,10 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
     place << "node (" << x << ", " << y << ")";
     return place.str();
   };
+  // With interior discs (Ladd's shell) a node a disc owns is fluid: what is not a wall's node.
+  auto fluid_owner = [&](std::int32_t b) {
+    return b == kNone || (interior_discs_ && bodies[b].shape == Bodies::Shape::Disc);
+  };
   // Covers and body-to-body hand-overs first, then uncovers.
   uncovered_nodes_.clear();
   if (full) solid_nodes_.clear();
@@ -88,12 +92,19 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
     const int x = int(n % std::uint32_t(nx_)), y = int(n / std::uint32_t(nx_));
     if (full && after != kNone) solid_nodes_.push_back(n);
     if (before == after) continue;
-    if (after == kNone) {
+    if (fluid_owner(before) && fluid_owner(after)) {
+      // Ladd's shell: the node stays fluid and keeps its populations; only its zone changes.
+      fluid.set_zone(x, y, after == kNone ? 0 : after + 1);
+      after == kNone ? ++uncovered_ : ++covered_;
+      owner_[n] = after;
+      continue;
+    }
+    if (fluid_owner(after)) {  // a wall leaves the node (after: none, or an interior disc)
       uncovered_nodes_.push_back(n);
       continue;
     }
     const Vec u_body = bodies.velocity(after, x, y);
-    if (before == kNone) {
+    if (fluid_owner(before)) {
       // eq. (20): the covered node's fluid momentum ρu goes to the body.
       if (aidun) {
         const double rho = fluid.density(x, y);
@@ -101,6 +112,7 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
         bodies.add(impulses[std::size_t(after)], after, rho * u[0], rho * u[1], x, y);
       }
       try {
+        if (before != kNone) fluid.set_zone(x, y, 0);  // a wall covers a disc's interior node
         fluid.set_solid(x, y, true, u_body);
       } catch (const std::invalid_argument&) {
         const int particle = bodies[after].particle;
@@ -133,7 +145,7 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
       int xx = x + lbm::d2q9::ex[i], yy = y + lbm::d2q9::ey[i];
       if (box.periodic[0]) xx = xx < 0 ? xx + nx_ : (xx >= nx_ ? xx - nx_ : xx);
       if (box.periodic[1]) yy = yy < 0 ? yy + ny_ : (yy >= ny_ ? yy - ny_ : yy);
-      if (xx < 0 || yy < 0 || xx >= nx_ || yy >= ny_ || owner_[index(xx, yy)] != kNone) continue;
+      if (xx < 0 || yy < 0 || xx >= nx_ || yy >= ny_ || !fluid_owner(owner_[index(xx, yy)])) continue;
       rho_sum += fluid.density(xx, yy);
       if (far) {
         const Vec u = fluid.velocity(xx, yy);
@@ -157,7 +169,11 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
     if (aidun) bodies.add(impulses[std::size_t(left)], left, -rho * u_w[0], -rho * u_w[1], x, y);
     ++uncovered_;
   }
-  for (const std::uint32_t n : uncovered_nodes_) owner_[n] = kNone;
+  for (const std::uint32_t n : uncovered_nodes_) {
+    owner_[n] = wanted_[n];  // kNone, or with interior discs the disc whose zone the node joins
+    if (wanted_[n] != kNone)
+      fluid.set_zone(int(n % std::uint32_t(nx_)), int(n / std::uint32_t(nx_)), wanted_[n] + 1);
+  }
 }
 
 void Mapping::release(const std::vector<std::int32_t>& new_index, lbm::Fluid& fluid,
@@ -165,6 +181,21 @@ void Mapping::release(const std::vector<std::int32_t>& new_index, lbm::Fluid& fl
   std::vector<std::uint32_t> freed;
   for (std::size_t n = 0; n < owner_.size(); ++n)
     if (owner_[n] != kNone && new_index[std::size_t(owner_[n])] < 0) freed.push_back(std::uint32_t(n));
+  const auto freed_count = std::int64_t(freed.size());
+  if (interior_discs_ && !last_.empty()) {
+    // Ladd's shell: the removed discs' nodes are fluid already and keep their populations; they
+    // join the open fluid, and every survivor's zone follows its new index.
+    for (std::size_t n = 0; n < owner_.size(); ++n) {
+      const std::int32_t o = owner_[n];
+      if (o == kNone || last_[std::size_t(o)].shape != Bodies::Shape::Disc) continue;
+      const std::int32_t now = new_index[std::size_t(o)];
+      fluid.set_zone(int(n % std::uint32_t(nx_)), int(n / std::uint32_t(nx_)), now < 0 ? 0 : now + 1);
+    }
+    std::vector<std::uint32_t> walls;
+    for (const std::uint32_t n : freed)
+      if (last_[std::size_t(owner_[n])].shape != Bodies::Shape::Disc) walls.push_back(n);
+    freed.swap(walls);  // only a removed wall's nodes (none today) need the refill below
+  }
   // As for the uncovers of events(): flags first, then ρ̄ over the neighbours that were fluid.
   for (const std::uint32_t n : freed)
     fluid.set_solid(int(n % std::uint32_t(nx_)), int(n / std::uint32_t(nx_)), false);
@@ -185,7 +216,7 @@ void Mapping::release(const std::vector<std::int32_t>& new_index, lbm::Fluid& fl
   for (const std::uint32_t n : freed) owner_[n] = kNone;
   for (auto& o : owner_)
     if (o != kNone) o = new_index[std::size_t(o)];
-  released_ = std::int64_t(freed.size());
+  released_ = freed_count;
   last_.clear();              // the next map is full (mark_band needs the same body list)
   solid_list_valid_ = false;  // ... and takes the solid list from owner_
 }

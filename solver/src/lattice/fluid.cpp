@@ -153,6 +153,17 @@ void Fluid::set_solid_velocity(int x, int y, Vec velocity) {
   ++impl_->geo.version;
 }
 
+void Fluid::set_zone(int x, int y, std::int32_t zone) {
+  check_inside(params_, x, y);
+  impl_->geo.set_zone(x, y, zone);
+}
+
+std::int32_t Fluid::zone(int x, int y) const {
+  check_inside(params_, x, y);
+  const Geometry& geo = impl_->geo;
+  return geo.zone.empty() ? 0 : geo.zone[geo.id(x, y)];
+}
+
 const std::vector<BoundaryLink>& Fluid::boundary_links() {
   return impl_->geo.current_links(params_);
 }

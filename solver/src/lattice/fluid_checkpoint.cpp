@@ -41,6 +41,8 @@ void save_geometry(ArchiveWriter& w, const Geometry& g) {
   w.value(g.incremental);
   w.records(g.changes);
   w.value(g.whole);
+  w.vector(g.zone);
+  w.value(g.shell_links);
 }
 
 void load_geometry(ArchiveReader& r, Geometry& g) {
@@ -58,6 +60,11 @@ void load_geometry(ArchiveReader& r, Geometry& g) {
   r.value(g.incremental);
   r.records(g.changes);
   r.value(g.whole);
+  r.vector(g.zone);
+  r.value(g.shell_links);
+  if (!g.zone.empty() && g.zone.size() != g.flags.size())
+    throw CheckpointError("the checkpoint's zones do not match the lattice");
+  if (g.shell_links > g.links.size()) throw CheckpointError("the checkpoint's shell-link count is corrupted");
   // The runs and links index the lattice: a corrupted entry must not reach the kernel.
   const auto inside = [&](int x, int y) { return x >= -1 && y >= -1 && x <= g.nx && y <= g.ny; };
   for (const auto& run : g.runs)

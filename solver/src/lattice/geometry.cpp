@@ -32,9 +32,28 @@ int Geometry::zou_he_side(int x, int y, const FluidParams& p) const {
 // solid neighbour).
 [[gnu::noinline]] void Geometry::add_link(int x, int y, int a) {
   const int sx = x + d2q9::ex[a], sy = y + d2q9::ey[a];
+  if (!zone.empty() && !link_into_solid(sx, sy)) {  // a shell between two fluid nodes
+    links.push_back({x, y, a, LinkTarget::Shell, Vec{0.0, 0.0}});
+    return;
+  }
   const bool body = inside(sx, sy) || flag(sx, sy) == kPeriodicHalo;  // across a side: bodies_across
   const LinkTarget target = body ? LinkTarget::Solid : LinkTarget::DomainWall;
   links.push_back({x, y, a, target, solid_velocity[solid_id(sx, sy)]});
+}
+
+void Geometry::set_zone(int x, int y, std::int32_t z) {
+  if (zone.empty()) {
+    if (z == 0) return;
+    zone.assign(flags.size(), 0);
+    whole = true;  // the scans test zones from now on
+  }
+  std::int32_t& now = zone[id(x, y)];
+  if (now == z) return;
+  // A zone enters the links of the node and its neighbours as a flag does (update()); the flag
+  // itself is unchanged.
+  changes.push_back({std::uint32_t(x) + std::uint32_t(nx) * std::uint32_t(y), flag(x, y)});
+  now = z;
+  dirty = true;
 }
 
 void Geometry::set_flag(int x, int y, std::uint8_t f) {
@@ -50,6 +69,9 @@ void Geometry::rebuild(const FluidParams& p) {
     update();
   else
     rebuild_all(p);
+  shell_links = 0;
+  if (!zone.empty())
+    for (const BoundaryLink& l : links) shell_links += l.target == LinkTarget::Shell;
   changes.clear();
   whole = false;
   ++version;
@@ -60,7 +82,7 @@ void Geometry::rebuild(const FluidParams& p) {
 void Geometry::add_node_links(int x, int y) {
   if (!fluid_like(x, y)) return;
   for (int a = 1; a < d2q9::Q; ++a)
-    if (link_into_solid(x + d2q9::ex[a], y + d2q9::ey[a])) add_link(x, y, a);
+    if (is_link(x, y, a)) add_link(x, y, a);
 }
 
 void Geometry::add_row_runs(int y) {
@@ -88,8 +110,13 @@ void Geometry::rebuild_all(const FluidParams& p) {
       if (!fluid_like(xx, y)) continue;
       ++fluid_nodes;
       if (flag(xx, y) == kZouHe) zou_he_nodes.push_back({xx, y, zou_he_side(xx, y, p)});
-      for (int a = 1; a < d2q9::Q; ++a)
-        if (link_into_solid(xx + d2q9::ex[a], y + d2q9::ey[a])) add_link(xx, y, a);
+      if (zone.empty()) {
+        for (int a = 1; a < d2q9::Q; ++a)
+          if (link_into_solid(xx + d2q9::ex[a], y + d2q9::ey[a])) add_link(xx, y, a);
+      } else {
+        for (int a = 1; a < d2q9::Q; ++a)
+          if (is_link(xx, y, a)) add_link(xx, y, a);
+      }
     }
   }
   row_runs[ny] = static_cast<int>(runs.size());
@@ -99,7 +126,8 @@ void Geometry::rebuild_all(const FluidParams& p) {
 const std::vector<BoundaryLink>& Geometry::current_links(const FluidParams& p) {
   if (dirty) rebuild(p);
   if (link_velocity_version != version) {
-    for (BoundaryLink& l : links) l.velocity = solid_velocity[solid_id(l.solid_x(), l.solid_y())];
+    for (BoundaryLink& l : links)
+      if (l.target != LinkTarget::Shell) l.velocity = solid_velocity[solid_id(l.solid_x(), l.solid_y())];
     link_velocity_version = version;
   }
   return links;

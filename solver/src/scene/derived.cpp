@@ -13,6 +13,7 @@
 #include "lbdem/dem/species_mixing.hpp"
 #include "lbdem/lattice/stability_map.hpp"
 #include "lbdem/scene/enum_names.hpp"
+#include "lbdem/scene/make_dem.hpp"
 #include "lbdem/scene/periodicity.hpp"
 
 namespace lbdem {
@@ -174,7 +175,9 @@ DerivedParameters derive(const Scene& sc) {
     double min_crit = INFINITY, min_tc = INFINITY, dmax = 0;
     for (const auto& p : s.particles) {
       const auto& m = s.materials.at(p.material);
-      const double mass = dem::disc_mass(m.density, p.radius, sc.domain.thickness);
+      // Ladd's shell: the reduced mass m − ρf V is what the DEM integrates.
+      const double mass = std::max(0.0, dem::dem_disc_mass(m, p.radius, sc.domain.thickness,
+                                                           dem::interior_fluid_density(sc)));
       min_crit = std::min(min_crit, std::sqrt(mass / m.kn));  // paper §4.2: √(m/Kn)
       // Disc–wall: the two kn in series (species_mixing.hpp); an overflowing mix has no step.
       for (const auto& w : s.walls) {
@@ -260,11 +263,19 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
     if (sc.fluid->collision == CollisionOperator::MRT)
       throw SceneError("/fluid/collision/operator",
                        "\"mrt\" is not implemented in this build (use \"bgk\" or \"trt\")");
-    if (sc.coupling && sc.solids && sc.coupling->scheme == CouplingScheme::LaddShell)
-      throw SceneError("/coupling/scheme",
-                       std::string("\"") + enum_name(sc.coupling->scheme) +
-                           "\" is not implemented in this build (use "
-                           "\"bounce_back_non_shell\", \"galilean_invariant\" or \"psm\")");
+    // Ladd's shell integrates each disc with m − ρf V (coupling/ladd_shell/scheme.hpp).
+    if (const double rho_f = dem::interior_fluid_density(sc); rho_f > 0)
+      for (const auto& p : sc.solids->particles) {  // the materials of discs (walls have no interior)
+        const std::string& name = p.material;
+        const auto& m = sc.solids->materials.at(name);
+        const double ratio = m.hydraulic_radius_ratio;
+        if (m.density > rho_f * ratio * ratio) continue;
+        std::ostringstream msg;
+        msg << "the coupling scheme \"ladd_shell\" keeps the fluid inside each disc and integrates the disc "
+               "with its mass less that fluid's, m - rho_f pi r_h^2 t, so it needs rho_s > rho_f (r_h/r)^2 = "
+            << rho_f * ratio * ratio << " kg/m^3 (use \"bounce_back_non_shell\" or \"psm\" for lighter discs)";
+        throw SceneError("/solids/materials/" + name + "/density", msg.str());
+      }
     // An on-node Zou–He side on x and another on y would leave the shared corner node undefined.
     auto zou_he = [&](int side) {
       const auto t = sc.fluid->boundaries[side].type;

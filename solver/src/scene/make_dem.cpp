@@ -30,6 +30,16 @@ ContactLawParams law_of(const Material& m) {
 }
 }  // namespace
 
+double dem_disc_mass(const Material& material, double radius, double thickness, double interior_fluid_density) {
+  const double r_h = material.hydraulic_radius_ratio * radius;
+  return disc_mass(material.density, radius, thickness) - disc_mass(interior_fluid_density, r_h, thickness);
+}
+
+double interior_fluid_density(const Scene& scene) {
+  if (!scene.fluid || !scene.solids || !scene.coupling) return 0.0;
+  return scene.coupling->scheme == coupling::Scheme::LaddShell ? scene.fluid->density : 0.0;
+}
+
 DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const std::optional<BondScene>& bonds,
                    const DemOptions& options) {
   std::vector<std::string> names;
@@ -54,9 +64,14 @@ DemSystem make_dem(const SolidsScene& solids, const Domain& domain, const std::o
   for (std::size_t i = 0; i < n; ++i) {
     const Particle& q = solids.particles[i];
     const int s = species_of(q.material);
-    // 2D disc of thickness t (SPEC §2): m = ρs π r² t, I = ½ m r².
-    const double mass = disc_mass(densities[s], q.radius, domain.thickness);
-    const double inertia = 0.5 * mass * q.radius * q.radius;
+    // 2D disc of thickness t (SPEC §2): m = ρs π r² t, I = ½ m r²; with Ladd's shell less the
+    // interior fluid's m_f = ρf π r_h² t and ½ m_f r_h² (DemOptions::interior_fluid_density).
+    const Material& material = solids.materials.at(q.material);
+    const double solid = disc_mass(densities[s], q.radius, domain.thickness);
+    const double r_h = material.hydraulic_radius_ratio * q.radius;
+    const double fluid = disc_mass(options.interior_fluid_density, r_h, domain.thickness);
+    const double mass = dem_disc_mass(material, q.radius, domain.thickness, options.interior_fluid_density);
+    const double inertia = 0.5 * solid * q.radius * q.radius - 0.5 * fluid * r_h * r_h;
     p.x.push_back(q.position[0]);
     p.y.push_back(q.position[1]);
     p.vx.push_back(q.velocity[0]);

@@ -45,7 +45,9 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), derived_(derive(scen
     // The overlap bound the run stops at: the scene's, or resolved from check's estimate
     // (scene/overlaps.hpp); the resolved scene written to the output folder shows it.
     scene_.solids->max_overlap_ratio = derived_.overlap_bound;
-    dem_ = std::make_unique<dem::DemSystem>(dem::make_dem(*scene_.solids, domain, scene_.bonds));
+    dem::DemOptions options;
+    options.interior_fluid_density = dem::interior_fluid_density(scene_);  // Ladd's shell: m − ρf V
+    dem_ = std::make_unique<dem::DemSystem>(dem::make_dem(*scene_.solids, domain, scene_.bonds, options));
     dem_->set_dt(derived_.dem_dt);
     if (!fluid_) dt_ = derived_.dem_dt;
     if (scene_.bonds && scene_.bonds->install == BondScene::Install::AtStart) dem_->install_bonds();

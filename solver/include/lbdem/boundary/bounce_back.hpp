@@ -81,6 +81,10 @@ class BounceBack {
         throw std::logic_error("lbm::Fluid: the link exchange does not match the current boundary links");
       exchange->f_out.resize(geo.links.size());
       exchange->f_back.resize(geo.links.size());
+      if (geo.shell_links > 0) {
+        shell_exchange(p, geo, *exchange);
+        return;
+      }
       if (!Reference) {
         // The fast path does the links of each row in the kernel, just before the row
         // (exchange_links_of_row): a separate pass missed the cache on each of the nine
@@ -98,6 +102,8 @@ class BounceBack {
       }
       return;
     }
+    if (geo.shell_links > 0)
+      throw std::logic_error("lbm::Fluid: shell links (zones) need the coupling's link exchange");
     if (Reference) {
       for (const BoundaryLink& l : geo.links) general(p, geo, l);
       return;
@@ -144,6 +150,38 @@ class BounceBack {
       p.at(d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
       ex.f_out[std::size_t(k)] = double(f_out) + d2q9::w[a];
       ex.f_back[std::size_t(k)] = double(f_back) + d2q9::w[a];
+    }
+  }
+
+  /// The exchange when Shell links are present (Ladd's shell, both ends fluid), for both paths:
+  /// a shell link writes the slot (x_s, ᾱ) that its reverse link reads as its f̃, so every link
+  /// first reads (f̃_α and ρ of its own node, eq. 16) and only then all of them write. Each slot
+  /// still has one writer (only x_f pulls f_ᾱ from x_s), so both passes are parallel, and the
+  /// pair of a shell amounts to a swap of the two slots with the moving-wall terms. This runs
+  /// before the kernel: a row's writes reach the rows on both sides of it.
+  void shell_exchange(Populations<T>& p, const Geometry& geo, LinkExchange& ex) {
+    const auto n = static_cast<std::ptrdiff_t>(geo.links.size());
+    back_.resize(geo.links.size());
+#pragma omp parallel if (n > 16384)
+    {
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t k = 0; k < n; ++k) {
+        const BoundaryLink& l = geo.links[std::size_t(k)];
+        const Vec& u_w = ex.velocity[std::size_t(k)];
+        const std::size_t fluid = p.index(l.x, l.y);
+        const int a = l.direction;
+        const double eu = d2q9::ex[a] * u_w[0] + d2q9::ey[a] * u_w[1];
+        const T f_out = p.at(a, fluid);
+        const T f_back = eu != 0.0 ? moving_wall_value(f_out, a, eu, node_drho(p, fluid)) : f_out;
+        back_[std::size_t(k)] = f_back;
+        ex.f_out[std::size_t(k)] = double(f_out) + d2q9::w[a];
+        ex.f_back[std::size_t(k)] = double(f_back) + d2q9::w[a];
+      }
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t k = 0; k < n; ++k) {
+        const BoundaryLink& l = geo.links[std::size_t(k)];
+        p.at(d2q9::opposite[l.direction], p.index(l.solid_x(), l.solid_y())) = back_[std::size_t(k)];
+      }
     }
   }
 
@@ -209,6 +247,7 @@ class BounceBack {
   struct Offsets {
     std::size_t from, to;
   };
+  std::vector<T> back_;  // shell_exchange's bounced values between its two passes
   std::vector<Offsets> resting_;
   std::vector<std::size_t> moving_;
   std::vector<int> resting_row_;  // resting_[resting_row_[y] .. resting_row_[y + 1]]: fluid row y

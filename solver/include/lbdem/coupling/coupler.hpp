@@ -55,8 +55,7 @@ namespace lbdem::coupling {
 class Coupler {
  public:
   /// `fluid` must outlive the coupler; it gets the link exchange installed. Throws SceneError
-  /// for schemes that are not registered (coupling/schemes.hpp: Ladd's shell model is not
-  /// implemented).
+  /// for schemes that are not registered (coupling/schemes.hpp).
   Coupler(const CouplingParams& params, const BodySetup& bodies, const BackgroundPressure& background,
           const Units& units, lbm::Fluid& fluid, const dem::DemSystem& dem);
   ~Coupler();
@@ -64,7 +63,8 @@ class Coupler {
   Coupler& operator=(const Coupler&) = delete;
 
   /// The first map (and the first after a frozen stage): solid nodes of the current state,
-  /// uncovered nodes refilled, no impulses, no force history.
+  /// uncovered nodes refilled, no impulses, no force history; with Ladd's shell the discs'
+  /// interior fluid set to their rigid-body motion.
   void initialise(const dem::DemSystem& dem);
   /// Bodies at their current DEM state → solid nodes, link velocities, Aidun impulses.
   /// `step` names the step in error messages.
@@ -129,6 +129,7 @@ class Coupler {
   const std::vector<std::int32_t>& partial_owners() const { return solid_fraction_.owners(); }
 
  private:
+  void start(const dem::DemSystem& dem);  // initialise() without the interior fluid's reset
   template <class S>
   void collect();
   // collect's two paths, the same adds in the same order: one serial pass looking each
@@ -138,8 +139,11 @@ class Coupler {
   template <class S>
   void collect_by_owner(const std::vector<lbm::BoundaryLink>& links);
   int owner_of(const lbm::BoundaryLink& l) const;  // the body owning a Solid link's node
-  /// Per link of the current list, from map(): its body, kNoBody or kDomainWall.
+  /// Per link of the current list: its body, kNoBody or kDomainWall. map() derives it in its
+  /// parallel loop, load() for the restored list (derive_link_owners), both through link_owner.
   static constexpr std::int32_t kNoBody = -1, kDomainWall = -2;
+  std::int32_t link_owner(const lbm::BoundaryLink& l) const;
+  void derive_link_owners();
   std::vector<std::int32_t> link_owner_;
   bool serial_collect_ = false;
 
@@ -153,6 +157,7 @@ class Coupler {
   Bodies bodies_;
   Mapping mapping_;
   bool partially_saturated_ = false;  // the scheme needs the solid fraction
+  bool interior_fluid_ = false;       // the scheme keeps the discs' interior fluid (Ladd)
   SolidFraction solid_fraction_;
   lbm::PartialSaturation partial_;
   LackingLinks lacking_;  // per-disc link sums of the last collect

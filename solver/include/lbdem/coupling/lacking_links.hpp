@@ -27,8 +27,8 @@ namespace lbdem::coupling {
 
 class LackingLinks {
  public:
-  /// Clears the sums for `bodies` bodies.
-  void reset(int bodies);
+  /// Clears the sums for the bodies of `bodies` and takes its periodic box's lengths.
+  void reset(const Bodies& bodies);
   /// Counts link `l` (a Solid link) of disc b.
   void add(const Bodies& bodies, int b, const lbm::BoundaryLink& l);
   /// The rest-pressure load on disc b's lacking links (lattice units; zero for a wall).
@@ -42,6 +42,7 @@ class LackingLinks {
     bool anchored = false;
   };
   std::vector<Sums> sums_;
+  std::array<std::int64_t, 2> period_{};  // lattice nodes per periodic axis, 0 when not periodic
 };
 
 }  // namespace lbdem::coupling

@@ -51,6 +51,11 @@ class Mapping {
   /// false: only the walls make solid nodes; the discs are left to the partially saturated
   /// method's solid fraction (coupling/solid_fraction.hpp). Set before the first map.
   void set_solid_discs(bool on) { solid_discs_ = on; }
+  /// true: Ladd's shell (coupling/ladd_shell/scheme.hpp). Discs own their nodes as usual but
+  /// do not make them solid: a node a disc covers stays fluid in the disc's zone
+  /// (Fluid::set_zone, zone = body + 1), with no refill and no impulse when it changes side;
+  /// walls stay solid with their events. Set before the first map.
+  void set_interior_discs(bool on) { interior_discs_ = on; }
   /// Checkpoint (io/checkpoint.hpp; coupling/coupler_checkpoint.cpp): owners, stamps, the
   /// solid list and the bodies of the last map (what the next incremental map starts from).
   void save(ArchiveWriter& w) const;
@@ -93,6 +98,7 @@ class Mapping {
   std::int64_t covered_ = 0, uncovered_ = 0, uncovered_far_ = 0, released_ = 0;
   bool incremental_ = true;
   bool solid_discs_ = true;
+  bool interior_discs_ = false;
   bool solid_list_valid_ = true;    // solid_nodes_ is kept by the full path only
   std::vector<Bodies::Body> last_;  // the bodies as the last map saw them
   std::vector<int> walls_;          // body indices of the half planes

@@ -8,6 +8,7 @@
 
 #include "lbdem/coupling/bounce_back_non_shell/scheme.hpp"
 #include "lbdem/coupling/galilean_invariant/scheme.hpp"
+#include "lbdem/coupling/ladd_shell/scheme.hpp"
 #include "lbdem/coupling/params.hpp"
 #include "lbdem/coupling/psm/scheme.hpp"
 
@@ -28,8 +29,7 @@ struct SchemeList {
   }
 };
 
-// One entry per scheme (and its include above). ladd_shell is not implemented yet: the coupler
-// refuses it (exit 2).
-using Schemes = SchemeList<BounceBackNonShell, GalileanInvariant, Psm>;
+// One entry per scheme (and its include above).
+using Schemes = SchemeList<BounceBackNonShell, GalileanInvariant, Psm, LaddShell>;
 
 }  // namespace lbdem::coupling

@@ -19,7 +19,7 @@
 
 namespace lbdem::io {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the fluid's zones (Ladd's shell)
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 struct CheckpointHeader {

@@ -117,6 +117,13 @@ class Fluid {
   /// (the reference); true (default): only around the nodes that changed (geometry_update.cpp).
   void set_incremental_geometry(bool on);
   void set_solid_velocity(int x, int y, Vec velocity);
+  /// Zones (Ladd's shell, coupling/ladd_shell/): the node's zone, 0 for the open fluid or the
+  /// body whose interior fluid it is. A link between fluid nodes of different zones is a
+  /// LinkTarget::Shell boundary link: both nodes keep streaming and colliding, and eq. (16)
+  /// bounces each side's population back on it (through the link exchange, which the step
+  /// then requires). Zones are off until the first non-zero one is set.
+  void set_zone(int x, int y, std::int32_t zone);
+  std::int32_t zone(int x, int y) const;
   /// Bodies straddle the periodic sides of these axes (the coupling of a periodic DEM): a
   /// solid node at one edge bounds the fluid at the other (Geometry::bodies_across). Throws
   /// std::invalid_argument for an axis that is not periodic.

@@ -22,9 +22,12 @@ inline bool is_zou_he(BoundaryType t) {
   return t == BoundaryType::Velocity || t == BoundaryType::Pressure;
 }
 
-/// What a boundary link points into: a bounce-back side of the box (the halo), or a solid node
-/// inside the domain (a body of the coupling, or a node set solid by hand).
-enum class LinkTarget : std::uint8_t { DomainWall, Solid };
+/// What a boundary link points into: a bounce-back side of the box (the halo), a solid node
+/// inside the domain (a body of the coupling, or a node set solid by hand), or — Ladd's shell
+/// (coupling/ladd_shell/) — a fluid node of another zone: both ends are fluid and stream and
+/// collide, the link is the body's surface between them, and each direction is a link of its
+/// own (the outer one into the body, the inner one out of it).
+enum class LinkTarget : std::uint8_t { DomainWall, Solid, Shell };
 
 /// A link from fluid node (x, y) along e_direction into a solid node, tagged with its target
 /// and the velocity stored for that solid node: for a domain wall the velocity of its side (the
@@ -71,6 +74,11 @@ struct Geometry {
   // Solid. Its bounce-back writes the halo slot the fluid node streams from (after the halo
   // copy), its velocity is the solid node's. Off: the periodic halo is never a link.
   std::array<bool, 2> bodies_across{false, false};
+  // Zones (Fluid::set_zone): per node 0 (the open fluid) or the body whose interior fluid the
+  // node is (Ladd's shell). A link between two fluid nodes of different zones is a Shell link.
+  // Empty (the default): no zones, no Shell links, and the scans test nothing more.
+  std::vector<std::int32_t> zone;
+  std::size_t shell_links = 0;  // of `links`, counted by rebuild()
 
   explicit Geometry(const FluidParams& p);
 
@@ -99,6 +107,24 @@ struct Geometry {
     wrap_across(sx, sy);
     return inside(sx, sy) && flag(sx, sy) == kSolid;
   }
+
+  /// Whether the link from fluid node (x, y) to (sx, sy) crosses a shell: (sx, sy), or across
+  /// an enabled periodic side its image, is a fluid node of another zone (zones enabled).
+  bool crosses_shell(int x, int y, int sx, int sy) const {
+    if (!inside(sx, sy)) {
+      if (flag(sx, sy) != kPeriodicHalo) return false;
+      wrap_across(sx, sy);
+      if (!inside(sx, sy)) return false;
+    }
+    return fluid_like(sx, sy) && zone[id(x, y)] != zone[id(sx, sy)];
+  }
+  /// Whether the link from fluid node (x, y) along e_a is a boundary link (any target).
+  bool is_link(int x, int y, int a) const {
+    const int sx = x + d2q9::ex[a], sy = y + d2q9::ey[a];
+    return link_into_solid(sx, sy) || (!zone.empty() && crosses_shell(x, y, sx, sy));
+  }
+  /// Sets the zone of (x, y) inside the domain (enabling zones), recording the change.
+  void set_zone(int x, int y, std::int32_t z);
 
   /// The side of the Zou–He node (x, y).
   int zou_he_side(int x, int y, const FluidParams& p) const;
