@@ -11,6 +11,11 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 namespace lbdem::verify {
 namespace fs = std::filesystem;
@@ -52,18 +57,48 @@ Results& Results::of(const std::string& case_name) {
   return *slot;
 }
 
-Results::Results(std::string case_name) : case_(std::move(case_name)) {
-  std::ifstream in(fs::path(results_dir()) / (case_ + ".json"));
-  if (!in) return;
+namespace {
+std::vector<Results::Row> read_rows(const fs::path& path) {
+  std::vector<Results::Row> rows;
+  std::ifstream in(path);
+  if (!in) return rows;
   try {
     auto j = nlohmann::json::parse(in);
     for (const auto& r : j.at("rows"))
-      rows_.push_back({r.value("quantity", ""), r.value("unit", ""), r.value("tolerance", ""),
-                       r.value("note", ""), from_json(r["measured"]), from_json(r["reference"]),
-                       r.value("pass", false), r.value("informative", false)});
+      rows.push_back({r.value("quantity", ""), r.value("unit", ""), r.value("tolerance", ""),
+                      r.value("note", ""), from_json(r["measured"]), from_json(r["reference"]),
+                      r.value("pass", false), r.value("informative", false)});
   } catch (...) {
-    rows_.clear();
+    rows.clear();
   }
+  return rows;
+}
+
+/// An exclusive lock on `<path>.lock` for the lifetime of the object: ctest runs the tests of
+/// one case (coupling_schemes and its drag sweeps, say) as parallel processes that all write
+/// <case>.json.
+class FileLock {
+ public:
+  explicit FileLock(const fs::path& path) {
+    fs::create_directories(path.parent_path());
+    fd_ = ::open((path.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+  }
+  ~FileLock() {
+    if (fd_ < 0) return;
+    ::flock(fd_, LOCK_UN);
+    ::close(fd_);
+  }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+}  // namespace
+
+Results::Results(std::string case_name) : case_(std::move(case_name)) {
+  rows_ = read_rows(fs::path(results_dir()) / (case_ + ".json"));
 }
 
 void Results::store(const Row& row) {
@@ -146,10 +181,22 @@ void Results::series(const std::string& name, const std::vector<std::string>& he
 }
 
 void Results::flush() const {
+  // Under the case's lock: the rows on disk (other processes of the same case wrote some since
+  // this one read the file), each replaced by this process's row of the same quantity, then
+  // this process's new rows. Without it, parallel tests of one case dropped each other's rows.
+  const fs::path path = fs::path(results_dir()) / (case_ + ".json");
+  const FileLock lock(path);
+  std::vector<Row> rows = read_rows(path);
+  for (const auto& mine : rows_) {
+    bool replaced = false;
+    for (auto& r : rows)
+      if (r.quantity == mine.quantity) r = mine, replaced = true;
+    if (!replaced) rows.push_back(mine);
+  }
   nlohmann::json j;
   j["case"] = case_;
   j["rows"] = nlohmann::json::array();
-  for (const auto& r : rows_)
+  for (const auto& r : rows)
     j["rows"].push_back({{"quantity", r.quantity},
                          {"measured", finite_or_null(r.measured)},
                          {"reference", finite_or_null(r.reference)},
@@ -158,7 +205,7 @@ void Results::flush() const {
                          {"informative", r.informative},
                          {"unit", r.unit},
                          {"note", r.note}});
-  write_atomically(fs::path(results_dir()) / (case_ + ".json"), j.dump(2));
+  write_atomically(path, j.dump(2));
 }
 
 }  // namespace lbdem::verify

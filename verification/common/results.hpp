@@ -53,12 +53,14 @@ class Results {
   /// The case's reference values and tolerances (Reference::of of the same case).
   const Reference& reference_data() const { return Reference::of(case_); }
 
- private:
+  /// One row of <case>.json.
   struct Row {
     std::string quantity, unit, tolerance, note;
     double measured, reference;
     bool pass, informative;
   };
+
+ private:
   explicit Results(std::string case_name);
   /// Adds or replaces the row of the same quantity and rewrites the JSON.
   void store(const Row& row);

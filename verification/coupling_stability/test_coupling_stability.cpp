@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/coupling/stability_map.hpp"
+#include "lbdem/scene/enum_names.hpp"
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
 #include "readers.hpp"
@@ -45,7 +47,7 @@ Results& results() {
 std::vector<std::string> schemes() {
   const char* one = std::getenv("LBDEM_COUPLING_SCHEME");
   if (one && *one) return {one};
-  return {"bounce_back_non_shell", "galilean_invariant", "psm"};
+  return {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"};
 }
 
 struct Outcome {
@@ -79,7 +81,8 @@ Outcome run(const std::string& scheme, double ratio, double tau, int averaging, 
   j["solids"]["materials"]["particle"]["density"] = ratio * j["fluid"]["density"].get<double>();
   j["solids"]["gravity"] = {g, 0.0};
   j["solids"].erase("substeps");  // derived from the DEM critical step, which depends on ρs
-  j["coupling"] = {{"scheme", scheme}, {"force_averaging", averaging}};
+  // The map is what check refuses by: measuring it must run the cells it refuses.
+  j["coupling"] = {{"scheme", scheme}, {"force_averaging", averaging}, {"check_stability_map", false}};
   j["stop"] = {{"steps", steps}};
   Outcome out;
   std::unique_ptr<lbdem::Simulation> sim;
@@ -144,4 +147,38 @@ TEST(CouplingStability, Map) {
                        n);
     }
   }
+}
+
+// The compiled map (coupling/stability_map.hpp) is the committed CSVs, point for point, and the
+// cell lookup `lbdem check` uses answers as the table says (fast tier).
+TEST(CouplingStability, CompiledTableEqualsCsv) {
+  std::size_t compared = 0;
+  for (const std::string scheme : {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"}) {
+    const auto cols = ref().csv_columns("map_" + scheme + ".csv");
+    ASSERT_GE(cols.size(), 4u) << scheme;
+    std::vector<lbdem::coupling::CouplingStabilityPoint> mine;
+    for (const auto& p : lbdem::coupling::coupling_stability_map())
+      if (std::string(lbdem::enum_name(p.scheme)) == scheme) mine.push_back(p);
+    ASSERT_EQ(mine.size(), cols[0].size()) << scheme;
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      EXPECT_EQ(mine[k].density_ratio, cols[0][k]);
+      EXPECT_EQ(mine[k].tau, cols[1][k]);
+      EXPECT_EQ(mine[k].force_averaging, int(cols[2][k]));
+      EXPECT_EQ(mine[k].stable, cols[3][k] == 1.0);
+      // A measured point is its own cell of one corner.
+      const auto cell = lbdem::coupling::coupling_map_cell(mine[k].scheme, mine[k].force_averaging,
+                                                           mine[k].density_ratio, mine[k].tau);
+      EXPECT_TRUE(cell.measured);
+      EXPECT_EQ(cell.corners, 1);
+      EXPECT_EQ(cell.unstable, mine[k].stable ? 0 : 1);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 0u);
+  EXPECT_EQ(lbdem::coupling::kMapCellsPerDiameter, ref().value("cells_per_diameter"));
+  // Outside the measured range the map says nothing.
+  EXPECT_FALSE(lbdem::coupling::coupling_map_cell(lbdem::coupling::Scheme::NonShellBounceBack, 2, 100.0, 0.8).measured);
+  EXPECT_FALSE(lbdem::coupling::coupling_map_cell(lbdem::coupling::Scheme::NonShellBounceBack, 2, 2.0, 3.0).measured);
+  // Between grid points: the four corners.
+  EXPECT_EQ(lbdem::coupling::coupling_map_cell(lbdem::coupling::Scheme::NonShellBounceBack, 2, 3.0, 0.7).corners, 4);
 }

@@ -6,9 +6,13 @@
 #include <numbers>
 #include <numeric>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "lbdem/core/error.hpp"
 #include "lbdem/core/memory.hpp"
+#include "lbdem/coupling/stability_map.hpp"
 #include "lbdem/dem/dem_system.hpp"
 #include "lbdem/dem/species_mixing.hpp"
 #include "lbdem/lattice/stability_map.hpp"
@@ -17,6 +21,23 @@
 #include "lbdem/scene/periodicity.hpp"
 
 namespace lbdem {
+namespace {
+std::vector<std::pair<std::string, bool>> coupling_map_findings(const Scene& sc, double tau, double dx);
+
+/// The most DEM sub-steps per LBM step a scene may give or need (the loader's range of
+/// solids.substeps): a derived count above it is kept at the bound, marked, and refused by
+/// check_stability; converting it to int unchecked overflowed (fuzz finding, session 7: a
+/// ladd_shell disc barely denser than the fluid has almost no mass left, so a contact lasts
+/// almost no time).
+constexpr int kMaxSubsteps = 100000;
+int substeps_of(double wanted, DerivedParameters& d) {
+  if (!(wanted <= kMaxSubsteps)) {  // NaN too
+    d.substeps_needed = wanted;
+    return kMaxSubsteps;
+  }
+  return std::max(1, int(std::lround(wanted)));
+}
+}  // namespace
 namespace {
 
 /// τ − ½ must be at least this: below it the lattice viscosity is too small to be stable at
@@ -163,6 +184,8 @@ DerivedParameters derive(const Scene& sc) {
       d.notes.push_back("the settling velocity estimate exceeds the scene's expected_max_velocity");
     d.mach = d.units->velocity_to_lattice(d.expected_max_velocity) * std::sqrt(3.0);
     d.fluid = fluid_params(f, *d.units, tau, d.nx, d.ny);
+    for (const auto& [message, refused] : coupling_map_findings(sc, tau, dx))
+      if (!refused) d.notes.push_back(message);  // check_stability refuses the others
     const int bytes = f.precision == Precision::Double ? 8 : 4;
     // Two population buffers, the flags, the solid velocities, and while a VTI is written its
     // fields and their ASCII text (about 150 B a node, io/output.cpp).
@@ -172,12 +195,13 @@ DerivedParameters derive(const Scene& sc) {
   if (sc.solids) {
     const auto& s = *sc.solids;
     d.particle_count = s.particles.size();
-    double min_crit = INFINITY, min_tc = INFINITY, dmax = 0;
+    double min_crit = INFINITY, min_tc = INFINITY, dmax = 0, min_kept = INFINITY;
+    const double rho_interior = dem::interior_fluid_density(sc);
     for (const auto& p : s.particles) {
       const auto& m = s.materials.at(p.material);
       // Ladd's shell: the reduced mass m − ρf V is what the DEM integrates.
-      const double mass = std::max(0.0, dem::dem_disc_mass(m, p.radius, sc.domain.thickness,
-                                                           dem::interior_fluid_density(sc)));
+      const double mass = std::max(0.0, dem::dem_disc_mass(m, p.radius, sc.domain.thickness, rho_interior));
+      min_kept = std::min(min_kept, mass / dem::disc_mass(m.density, p.radius, sc.domain.thickness));
       min_crit = std::min(min_crit, std::sqrt(mass / m.kn));  // paper §4.2: √(m/Kn)
       // Disc–wall: the two kn in series (species_mixing.hpp); an overflowing mix has no step.
       for (const auto& w : s.walls) {
@@ -191,17 +215,27 @@ DerivedParameters derive(const Scene& sc) {
       d.dem_critical_dt = min_crit;
       d.contact_duration = min_tc;
     }
+    if (rho_interior > 0 && min_kept < 0.5 && min_kept > 0) {
+      // coupling/ladd_shell/scheme.hpp: the interior fluid answers the disc's acceleration one
+      // step late; measured, ρs/ρf = 2 settles like the non-shell scheme, 1.01 fails at step 3.
+      std::ostringstream m;
+      m.precision(3);
+      m << "ladd_shell: the lightest disc keeps " << min_kept
+        << " of its mass after the interior fluid's (rho_s/rho_f below 2): the interior fluid then outweighs "
+           "it and the explicit coupling may blow up (measured: rho_s/rho_f = 1.01 fails at step 3)";
+      d.notes.push_back(m.str());
+    }
     if (d.units) d.grain_diameter_cells = dmax / d.units->dx();
     if (s.dt) {
       d.dem_dt = *s.dt;
-      d.dem_substeps = d.units ? std::max(1, int(std::lround(d.units->dt() / *s.dt))) : 1;
+      d.dem_substeps = d.units ? substeps_of(d.units->dt() / *s.dt, d) : 1;
     } else if (s.substeps && d.units) {
       d.dem_substeps = *s.substeps;
       d.dem_dt = d.units->dt() / *s.substeps;
     } else if (d.units) {
       // Resolve the contact with at least 50 steps (SPEC.md §2).
       double target = d.contact_duration > 0 ? d.contact_duration / 50.0 : d.units->dt();
-      d.dem_substeps = std::max(1, int(std::ceil(d.units->dt() / target)));
+      d.dem_substeps = substeps_of(std::ceil(d.units->dt() / target), d);
       d.dem_dt = d.units->dt() / d.dem_substeps;
       d.notes.push_back("DEM sub-steps chosen to resolve the contact duration with >= 50 steps");
     }
@@ -231,6 +265,52 @@ DerivedParameters derive(const Scene& sc) {
   }
   return d;
 }
+
+namespace {
+/// The coupling's measured stability map (coupling/stability_map.hpp) for each disc material of
+/// a coupled scene: (message, refused). Refused: its ρs/ρf and τ lie in a cell where the
+/// settling disc was unstable in every measured run, and its smallest disc is resolved no finer
+/// than the map's discs (kMapCellsPerDiameter); a cell with some unstable runs, or a finer disc
+/// (the map does not know that resolution: measured, the Uhlmann DKT at d = 32 δx runs where
+/// the map's d = 10 δx disc failed), is a note.
+std::vector<std::pair<std::string, bool>> coupling_map_findings(const Scene& sc, double tau, double dx) {
+  std::vector<std::pair<std::string, bool>> out;
+  if (!sc.fluid || !sc.solids || sc.solids->particles.empty()) return out;
+  const coupling::CouplingParams cp = sc.coupling.value_or(coupling::CouplingParams{});
+  std::vector<std::string> seen;
+  for (const auto& p : sc.solids->particles) {
+    if (std::find(seen.begin(), seen.end(), p.material) != seen.end()) continue;
+    seen.push_back(p.material);
+    double cells = INFINITY;  // the material's smallest disc, in lattice cells per diameter
+    for (const auto& q : sc.solids->particles)
+      if (q.material == p.material) cells = std::min(cells, 2.0 * q.radius / dx);
+    const double ratio = sc.solids->materials.at(p.material).density / sc.fluid->density;
+    const auto cell = coupling::coupling_map_cell(cp.scheme, cp.force_averaging, ratio, tau);
+    if (!cell.measured || cell.unstable == 0) continue;
+    std::ostringstream m;
+    m.precision(4);
+    auto range = [&](double lo, double hi) {
+      if (lo == hi) m << "= " << lo;
+      else m << "in [" << lo << ", " << hi << "]";
+    };
+    m << "the coupling's measured stability map (reference-data/coupling_stability/map_" << enum_name(cp.scheme)
+      << ".csv, force_averaging " << cp.force_averaging << "): a settling disc at rho_s/rho_f ";
+    range(cell.ratio_low, cell.ratio_high);
+    m << " and tau ";
+    range(cell.tau_low, cell.tau_high);
+    m << " was unstable in " << cell.unstable << " of " << cell.corners << " measured runs (material '"
+      << p.material << "', rho_s/rho_f = " << ratio << ", tau = " << tau << ")";
+    const bool coarse = cells <= coupling::kMapCellsPerDiameter * (1.0 + 1e-9);
+    const bool refused = cell.unstable == cell.corners && coarse && cp.check_stability_map;
+    if (refused) m << ": outside the map; raise tau, use force_averaging 2, or another scheme";
+    else if (!coarse)
+      m << "; the map's disc is " << coupling::kMapCellsPerDiameter << " cells across, this one " << cells
+        << " (finer: a warning, not a refusal)";
+    out.emplace_back(m.str(), refused);
+  }
+  return out;
+}
+}  // namespace
 
 void check_stability(const Scene& sc, const DerivedParameters& d) {
   // The state must fit in what the process may allocate, with a quarter and 256 MiB left for
@@ -276,6 +356,8 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
             << rho_f * ratio * ratio << " kg/m^3 (use \"bounce_back_non_shell\" or \"psm\" for lighter discs)";
         throw SceneError("/solids/materials/" + name + "/density", msg.str());
       }
+    for (const auto& [message, refused] : coupling_map_findings(sc, d.tau, d.units->dx()))
+      if (refused) throw SceneError(tau_path, message);
     // An on-node Zou–He side on x and another on y would leave the shared corner node undefined.
     auto zou_he = [&](int side) {
       const auto t = sc.fluid->boundaries[side].type;
@@ -307,6 +389,14 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
   }
   if (sc.solids) {
     const auto& s = *sc.solids;
+    if (d.substeps_needed > 0 || std::isnan(d.substeps_needed)) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "the DEM would need " << d.substeps_needed << " sub-steps per LBM step, more than " << kMaxSubsteps
+        << (s.dt ? " (the LBM step over solids.dt)"
+                 : " to resolve the shortest contact (pi sqrt(m*/kn)) with 50 steps: soften kn or give solids.dt");
+      throw SceneError(s.dt ? "/solids/dt" : "/solids/substeps", m.str());
+    }
     if (d.dem_dt > 0 && !s.particles.empty() && !(d.dem_dt <= d.dem_critical_dt)) {
       std::ostringstream m;
       m.precision(3);

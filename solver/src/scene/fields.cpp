@@ -322,9 +322,14 @@ const FieldTable<CouplingScene>& coupling() {
        field<&CouplingScene::force_averaging>(
            "force_averaging", P::Default, Range::closed(1, 2), "", "",
            "LBM steps whose mean hydrodynamic force the DEM gets; 1 = the paper's last-step force. "
-           "Measured (verification/coupling_stability, issue 9): a settling and landing disc is "
-           "stable in 26 of 36 runs (rho_s/rho_f 1.001-10, tau 0.51-1.5) with 2, in 10 with 1, "
-           "and none stable with 1 fails with 2")}};
+           "Measured (verification/coupling_stability, issue 9; reference-data/coupling_stability): a "
+           "settling and landing disc (bounce_back_non_shell) is stable in 35 of 36 runs (rho_s/rho_f "
+           "1.001-10, tau 0.51-1.5) with 2, in 11 with 1, and none stable with 1 fails with 2"),
+       field<&CouplingScene::check_stability_map>(
+           "check_stability_map", P::Default, kAny, "", "",
+           "refuse (exit 2) a scene whose disc density ratio and tau lie where the coupling's measured "
+           "stability map (reference-data/coupling_stability) found every settling run unstable; false: "
+           "a note only (stability stress tests)")}};
   return t;
 }
 

@@ -12,9 +12,15 @@ struct CouplingParams {
   /// 1 = the last step's (paper); 2 = the mean of the last two, which removes the period-2
   /// oscillation of the momentum exchange near τ = ½ (coupling/coupler.hpp). The default is 2:
   /// measured on the stability map (verification/coupling_stability, 36 settling-and-landing
-  /// runs over ρs/ρf = 1.001…10 and τ = 0.51…1.5), 26 runs are stable with 2 against 10 with 1,
-  /// and no run stable with 1 fails with 2; the d = 16 settling Re_t moves by 2e-8.
+  /// runs over ρs/ρf = 1.001…10 and τ = 0.51…1.5; re-measured in session 7,
+  /// reference-data/coupling_stability/map_bounce_back_non_shell.csv), 35 runs are stable with 2
+  /// against 11 with 1 (most runs with 1 fail on landing, Mach 0.2 in the last δx of the gap), and
+  /// no run stable with 1 fails with 2.
   int force_averaging = 2;
+  /// true: `lbdem check` and `lbdem run` refuse a scene whose discs lie where the coupling's
+  /// measured stability map (coupling/stability_map.hpp) found every run unstable; false: a
+  /// note only, for stability stress tests (verification/coupling_stability measures the map so).
+  bool check_stability_map = true;
 };
 
 }  // namespace lbdem::coupling
