@@ -43,18 +43,25 @@ inline T moving_wall_value(T f_out, int a, double eu, T drho) {
   return f_out - T(2.0 * d2q9::w[a] * eu / d2q9::cs2) * (T(1) + drho);
 }
 
-/// Eq. (16) for one link with wall velocity u_w: writes f_ᾱ into the solid slot and returns
-/// (f̃_α, f_ᾱ) in storage (deviation) form.
+/// Eq. (16) for one link with wall velocity u_w, read only: (f̃_α, f_ᾱ) in storage (deviation)
+/// form.
 template <class T>
-inline std::pair<T, T> bounce_back_link(Populations<T>& p, const BoundaryLink& l, const Vec& u_w) {
+inline std::pair<T, T> bounced_pair(const Populations<T>& p, const BoundaryLink& l, const Vec& u_w) {
   const std::size_t fluid = p.index(l.x, l.y);
   const int a = l.direction;
   const double eu = d2q9::ex[a] * u_w[0] + d2q9::ey[a] * u_w[1];
   const T f_out = p.at(a, fluid);
-  T f_back = f_out;
-  if (eu != 0.0) f_back = moving_wall_value(f_out, a, eu, node_drho(p, fluid));
-  p.at(d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
-  return {f_out, f_back};
+  if (eu == 0.0) return {f_out, f_out};
+  return {f_out, moving_wall_value(f_out, a, eu, node_drho(p, fluid))};
+}
+
+/// Eq. (16) for one link with wall velocity u_w: writes f_ᾱ into the solid slot and returns
+/// (f̃_α, f_ᾱ) in storage (deviation) form.
+template <class T>
+inline std::pair<T, T> bounce_back_link(Populations<T>& p, const BoundaryLink& l, const Vec& u_w) {
+  const auto pair = bounced_pair(p, l, u_w);
+  p.at(d2q9::opposite[l.direction], p.index(l.solid_x(), l.solid_y())) = pair.second;
+  return pair;
 }
 
 /// The batch link exchange (see the header comment): velocity[k] is u_w of link k of the
@@ -167,15 +174,10 @@ class BounceBack {
 #pragma omp for schedule(static)
       for (std::ptrdiff_t k = 0; k < n; ++k) {
         const BoundaryLink& l = geo.links[std::size_t(k)];
-        const Vec& u_w = ex.velocity[std::size_t(k)];
-        const std::size_t fluid = p.index(l.x, l.y);
-        const int a = l.direction;
-        const double eu = d2q9::ex[a] * u_w[0] + d2q9::ey[a] * u_w[1];
-        const T f_out = p.at(a, fluid);
-        const T f_back = eu != 0.0 ? moving_wall_value(f_out, a, eu, node_drho(p, fluid)) : f_out;
+        const auto [f_out, f_back] = bounced_pair(p, l, ex.velocity[std::size_t(k)]);
         back_[std::size_t(k)] = f_back;
-        ex.f_out[std::size_t(k)] = double(f_out) + d2q9::w[a];
-        ex.f_back[std::size_t(k)] = double(f_back) + d2q9::w[a];
+        ex.f_out[std::size_t(k)] = double(f_out) + d2q9::w[l.direction];
+        ex.f_back[std::size_t(k)] = double(f_back) + d2q9::w[l.direction];
       }
 #pragma omp for schedule(static)
       for (std::ptrdiff_t k = 0; k < n; ++k) {
