@@ -97,9 +97,10 @@ class FileLock {
 };
 }  // namespace
 
-Results::Results(std::string case_name) : case_(std::move(case_name)) {
-  rows_ = read_rows(fs::path(results_dir()) / (case_ + ".json"));
-}
+// rows_ holds only the rows this process stored: flush() merges them into the file's rows, so the
+// rows of earlier runs and of other processes stay, and no stale copy of another process's row
+// is written back over its newer value.
+Results::Results(std::string case_name) : case_(std::move(case_name)) {}
 
 void Results::store(const Row& row) {
   bool replaced = false;
