@@ -6,7 +6,8 @@
 // last step, what the link passes of mapping, fluid and forces run over), fluid_only_ms (the same
 // lattice without particles, run in the same benchmark), and coupling_overhead_ratio =
 // (mapping + forces) / fluid_only, the target of ≤ 0.1, and fluid_over_fluid_only, the target
-// of ≤ 1 (ci/perf_page.py renders them). BM_CoupledScene: the same counters for shipped scenes.
+// of ≤ 1 (ci/perf_page.py renders them). BM_CoupledStepScheme: the same packing with ladd_shell
+// and psm. BM_CoupledScene: the same counters for shipped scenes.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -97,6 +98,21 @@ void BM_CoupledStep(benchmark::State& state) {
   run_pair(state, sim, fluid_only);
 }
 
+// The same packing with another coupling scheme (range(1): 0 ladd_shell, 1 psm): ladd_shell
+// streams and collides every node (the discs' interior fluid is kept) and exchanges on the
+// shell links of both sides before the kernel; psm collides the overlapped nodes a second time.
+const char* const kSchemes[] = {"ladd_shell", "psm"};
+
+void BM_CoupledStepScheme(benchmark::State& state) {
+  const int d = int(state.range(0));
+  state.SetLabel(kSchemes[state.range(1)]);
+  json j = scene(d, true);
+  j["coupling"] = {{"scheme", kSchemes[state.range(1)]}};
+  lbdem::Simulation sim(lbdem::load_scene_json(j));
+  lbdem::Simulation fluid_only(lbdem::load_scene_json(scene(d, false)));
+  run_pair(state, sim, fluid_only);
+}
+
 // The shipped scenes of the measurements, from their start: the settling disc of Feng
 // et al. (1600 × 160) and the drafting–kissing–tumbling pair (800 × 200); fluid_only is the
 // same scene without its solids. (Sand production starts with a frozen fluid: its coupled
@@ -116,6 +132,10 @@ void BM_CoupledScene(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_CoupledStep)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CoupledStepScheme)
+    ->ArgsProduct({{16, 32, 64}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_CoupledScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
