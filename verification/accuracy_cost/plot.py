@@ -17,7 +17,7 @@ from plotting import save  # noqa: E402  (sets the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 MARKERS = {"bounce_back_non_shell": ("o", "tab:blue"), "galilean_invariant": ("x", "tab:orange"),
-           "psm": ("s", "tab:green")}
+           "psm": ("s", "tab:green"), "ladd_shell": ("^", "tab:red")}
 
 
 def read(path):

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -47,7 +48,12 @@ Results& results() {
   return Results::of("accuracy_cost");
 }
 
-const std::vector<std::string> kSchemes = {"bounce_back_non_shell", "galilean_invariant", "psm"};
+/// The schemes of the study: $LBDEM_COUPLING_SCHEME (ci/verify.sh --coupling NAME) if set, else all.
+std::vector<std::string> schemes() {
+  const char* one = std::getenv("LBDEM_COUPLING_SCHEME");
+  if (one && *one) return {one};
+  return {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"};
+}
 
 struct Cost {
   double wall_s = 0, cpu_s = 0, node_updates = 0, load_before = 0, load_after = 0;
@@ -59,6 +65,7 @@ struct Entry {
   double measured = NAN, reference = NAN;
   Cost cost;
   bool finished = false;
+  bool refused = false;  // the scene check refused the configuration (exit 2): not a failed run
   std::string failure;
   Entry(std::string q, std::string s, int r) : quantity(std::move(q)), scheme(std::move(s)), resolution(r) {}
 };
@@ -114,7 +121,15 @@ Entry settling(const std::string& scheme, int cells) {
   Entry e("settling U_t (Stokes limit)", scheme, cells);
   e.reference = (ratio - 1.0) * g * d * d * faxen_lambda(d / width) / (16.0 * nu);
   e.cost = timed([&] {
-    lbdem::Simulation sim(lbdem::load_scene_json(j));
+    std::unique_ptr<lbdem::Simulation> made;
+    try {
+      made = std::make_unique<lbdem::Simulation>(lbdem::load_scene_json(j));
+    } catch (const lbdem::SceneError& err) {  // e.g. ladd_shell near ρs/ρf = 1: its documented limit
+      e.refused = true;
+      e.failure = std::string("refused by the scene check: ") + err.what();
+      return 0.0;
+    }
+    lbdem::Simulation& sim = *made;
     const double window_start = st.value("stokes_duration") - st.value("terminal_window");
     double x0 = NAN, t0 = NAN;
     try {
@@ -209,7 +224,9 @@ void record(const Entry& e, std::vector<Entry>& table) {
   results().inform(e.quantity + ": wall time" + tag, e.cost.wall_s, "s",
                    "load average " + number(e.cost.load_before) + " -> " + number(e.cost.load_after));
   results().inform(e.quantity + ": fluid node updates" + tag, e.cost.node_updates);
-  EXPECT_TRUE(e.finished && std::isfinite(error)) << e.quantity << tag << ": " << e.failure;
+  if (!e.refused) {
+    EXPECT_TRUE(e.finished && std::isfinite(error)) << e.quantity << tag << ": " << e.failure;
+  }
   table.push_back(e);
   // Rewritten after every run, so that a killed study keeps what it measured.
   const std::string dir = Results::results_dir() + "/accuracy_cost";
@@ -235,7 +252,7 @@ void record(const Entry& e, std::vector<Entry>& table) {
 // outside the stability map, reference-data/dkt_uhlmann2005/meta.json fast_cells).
 TEST(AccuracyCost, PerSchemeAndResolution) {
   std::vector<Entry> table;
-  for (const std::string& scheme : kSchemes) {
+  for (const std::string& scheme : schemes()) {
     for (const int n : {16, 32, 64, 128}) record(drag(scheme, n), table);
     for (const int cells : {16, 32}) record(settling(scheme, cells), table);
     for (const int cells : {32, 48}) record(dkt_kissing(scheme, cells), table);
