@@ -33,6 +33,7 @@ struct DerivedParameters {
   double dem_dt = 0.0;             // [s]
   int dem_substeps = 1;            // DEM sub-steps per LBM step
   double substeps_needed = 0;      // > 0 (or NaN): the sub-steps derived exceeded the bound (refused)
+  std::string coupling_map_refusal;  // non-empty: outside the coupling's stability map (refused)
   double steps_per_contact = 0.0;  // contact_duration / dem_dt
   double inertial_number = 0.0;    // I = γ̇ d / √(p/ρs) of the fastest loading stage (0 if none)
   OverlapEstimate overlap;         // the largest overlap expected (scene/overlaps.hpp)
