@@ -37,6 +37,7 @@
 #include "readers.hpp"
 #include "reference.hpp"
 #include "results.hpp"
+#include "schemes.hpp"
 
 namespace {
 
@@ -48,12 +49,6 @@ Results& results() {
   return Results::of("accuracy_cost");
 }
 
-/// The schemes of the study: $LBDEM_COUPLING_SCHEME (ci/verify.sh --coupling NAME) if set, else all.
-std::vector<std::string> schemes() {
-  const char* one = std::getenv("LBDEM_COUPLING_SCHEME");
-  if (one && *one) return {one};
-  return {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"};
-}
 
 struct Cost {
   double wall_s = 0, cpu_s = 0, node_updates = 0, load_before = 0, load_after = 0;
@@ -252,7 +247,7 @@ void record(const Entry& e, std::vector<Entry>& table) {
 // outside the stability map, reference-data/dkt_uhlmann2005/meta.json fast_cells).
 TEST(AccuracyCost, PerSchemeAndResolution) {
   std::vector<Entry> table;
-  for (const std::string& scheme : schemes()) {
+  for (const std::string& scheme : lbdem::verify::schemes_under_test()) {
     for (const int n : {16, 32, 64, 128}) record(drag(scheme, n), table);
     for (const int cells : {16, 32}) record(settling(scheme, cells), table);
     for (const int cells : {32, 48}) record(dkt_kissing(scheme, cells), table);

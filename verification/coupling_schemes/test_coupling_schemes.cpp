@@ -23,6 +23,7 @@
 #include "lbdem/sim/simulation.hpp"
 #include "reference.hpp"
 #include "results.hpp"
+#include "schemes.hpp"
 
 namespace {
 
@@ -37,12 +38,6 @@ Results& results() {
   return Results::of("coupling_schemes");
 }
 
-/// The schemes a test runs for: LBDEM_COUPLING_SCHEME if set, else `fallback`.
-std::vector<std::string> schemes(const std::vector<std::string>& fallback) {
-  const char* one = std::getenv("LBDEM_COUPLING_SCHEME");
-  if (one && *one) return {one};
-  return fallback;
-}
 
 json material() {
   return {{"density", 2000.0}, {"kn", 10.0}, {"damping_ratio", 0.1}};
@@ -67,7 +62,7 @@ json fluid(double tau, const std::string& op, const json& boundaries) {
 // ------------------------------------------------------------------------------------------
 TEST(CouplingSchemes, MomentumBalancePerScheme) {
   // A DEM wall bounds the fluid at the bottom (a body with bounce-back links in every scheme).
-  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"})) {
+  for (const std::string& scheme : lbdem::verify::schemes_under_test()) {
     const int n = 48;
     json j = {
         {"schema_version", 1},
@@ -149,7 +144,7 @@ TEST(CouplingSchemes, GalileanInvarianceTable) {
   const int steps = int(ref().value("galilean_steps"));
   std::vector<double> index, at_rest, moving, with_stream;
   int k = 0;
-  for (const std::string& scheme : schemes({"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"})) {
+  for (const std::string& scheme : lbdem::verify::schemes_under_test()) {
     const double a = mean_force(scheme, u, 0.0, steps);   // disc at rest, stream u
     const double b = mean_force(scheme, 0.0, -u, steps);  // fluid at rest, disc −u
     const double c = mean_force(scheme, u, u, steps);     // disc moving with the stream

@@ -30,6 +30,7 @@
 #include "readers.hpp"
 #include "reference.hpp"
 #include "results.hpp"
+#include "schemes.hpp"
 
 namespace {
 
@@ -44,11 +45,6 @@ Results& results() {
   return Results::of("coupling_stability");
 }
 
-std::vector<std::string> schemes() {
-  const char* one = std::getenv("LBDEM_COUPLING_SCHEME");
-  if (one && *one) return {one};
-  return {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"};
-}
 
 struct Outcome {
   bool stable = false;
@@ -120,7 +116,7 @@ TEST(CouplingStability, Map) {
       subset ? std::vector<double>{1.01, 2.0, 10.0} : std::vector<double>{1.001, 1.01, 1.1, 2.0, 5.0, 10.0};
   const std::vector<double> taus =
       subset ? std::vector<double>{0.55, 0.8, 1.5} : std::vector<double>{0.51, 0.55, 0.6, 0.8, 1.0, 1.5};
-  for (const auto& scheme : schemes()) {
+  for (const auto& scheme : lbdem::verify::schemes_under_test()) {
     std::vector<double> col_ratio, col_tau, col_fa, col_stable, col_gap, col_speed, col_steps;
     for (int fa : {1, 2})
       for (double ratio : ratios)
@@ -153,7 +149,7 @@ TEST(CouplingStability, Map) {
 // cell lookup `lbdem check` uses answers as the table says (fast tier).
 TEST(CouplingStability, CompiledTableEqualsCsv) {
   std::size_t compared = 0;
-  for (const std::string scheme : {"bounce_back_non_shell", "galilean_invariant", "psm", "ladd_shell"}) {
+  for (const std::string& scheme : lbdem::verify::kAllSchemes) {
     const auto cols = ref().csv_columns("map_" + scheme + ".csv");
     ASSERT_GE(cols.size(), 4u) << scheme;
     std::vector<lbdem::coupling::CouplingStabilityPoint> mine;
