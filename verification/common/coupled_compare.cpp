@@ -16,13 +16,16 @@ bool same_coupled_state(Simulation& fast, Simulation& plain) {
         ia.torque != ib.torque)
       return false;
   }
-  const auto &la = fast.fluid()->boundary_links(), &lb = plain.fluid()->boundary_links();
-  if (la.size() != lb.size()) return false;
-  for (std::size_t k = 0; k < la.size(); ++k)
-    if (la[k].x != lb[k].x || la[k].y != lb[k].y || la[k].direction != lb[k].direction ||
-        la[k].target != lb[k].target || la[k].velocity[0] != lb[k].velocity[0] ||
-        la[k].velocity[1] != lb[k].velocity[1])
-      return false;
+  for (const bool walls : {false, true}) {
+    const auto& la = walls ? fast.fluid()->wall_links() : fast.fluid()->boundary_links();
+    const auto& lb = walls ? plain.fluid()->wall_links() : plain.fluid()->boundary_links();
+    if (la.size() != lb.size()) return false;
+    for (std::size_t k = 0; k < la.size(); ++k)
+      if (la[k].x != lb[k].x || la[k].y != lb[k].y || la[k].direction != lb[k].direction ||
+          la[k].target != lb[k].target || la[k].velocity[0] != lb[k].velocity[0] ||
+          la[k].velocity[1] != lb[k].velocity[1])
+        return false;
+  }
   const auto* fa = fast.fluid();
   const auto* fb = plain.fluid();
   for (int y = 0; y < fa->ny(); ++y)

@@ -120,6 +120,7 @@ Balance momentum_balance(bool aidun, const std::string& scheme) {
             {"coupling", {{"scheme", scheme}, {"aidun_correction", aidun}}},
             {"stop", {{"steps", 10}}}};
   lbdem::Simulation sim(scene_of(j));
+  sim.coupler()->track_boundary_force(true);
   Balance b;
   for (int s = 0; s < 400; ++s) {
     const auto p0 = sim.fluid()->total_momentum();
@@ -431,6 +432,7 @@ void incremental_against_full(const std::string& scheme) {
       {"stop", {{"steps", 10}}}};
   lbdem::Simulation fast(scene_of(j)), plain(scene_of(j));
   plain.coupler()->use_reference_mapping();
+  for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
   long events = 0;
   bool same = true;
   for (int s = 0; s < 150 && same; ++s) {
@@ -490,6 +492,7 @@ TEST(CouplingMomentum, CollectByKeptOwnersOnTwoThreadsIsBitwiseTheSerialSum) {
   omp_set_num_threads(2);
   lbdem::Simulation fast(scene_of(j)), plain(scene_of(j));
   plain.coupler()->use_reference_mapping();
+  for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
   bool same = true;
   for (int s = 0; s < 8 && same; ++s) {
     fast.step(), plain.step();

@@ -84,6 +84,7 @@ TEST(CouplingSchemes, MomentumBalancePerScheme) {
         {"coupling", {{"scheme", scheme}}},
         {"stop", {{"steps", 10}}}};
     lbdem::Simulation sim(lbdem::load_scene_json(j));
+    sim.coupler()->track_boundary_force(true);
     double worst = 0.0;
     for (int s = 0; s < 400; ++s) {
       const auto p0 = sim.fluid()->total_momentum();

@@ -295,16 +295,24 @@ TEST(LbmKernels, LinkExchangeGivesMomentumExchangeBalancingTheBodyForce) {
     for (int x = 20; x < 26; ++x) f.set_solid(x, y, true);
   for (int s = 0; s < 40000; ++s) f.step();
   double force_x = 0.0, force_y = 0.0;
-  // Eq. (17): each link transfers e_α (f̃_α + f_ᾱ) per step to the solid.
+  // Eq. (17): each link transfers e_α (f̃_α + f_ᾱ) per step to the solid: the obstacle's links
+  // through the link exchange, the walls' read before the step (Fluid::wall_link_populations).
   const auto& links = f.boundary_links();
-  Fluid::LinkExchange exchange;
+  Fluid::LinkExchange exchange, walls;
   for (const auto& l : links) exchange.velocity.push_back(l.velocity);
+  f.wall_link_populations(walls);
+  const auto wall_links = f.wall_links();
   f.set_link_exchange(&exchange);
   f.step();
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    force_x += lbdem::lbm::d2q9::ex[links[k].direction] * (exchange.f_out[k] + exchange.f_back[k]);
-    force_y += lbdem::lbm::d2q9::ey[links[k].direction] * (exchange.f_out[k] + exchange.f_back[k]);
-  }
+  auto add = [&](const std::vector<lbdem::lbm::BoundaryLink>& list, const Fluid::LinkExchange& x) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      force_x += lbdem::lbm::d2q9::ex[list[k].direction] * (x.f_out[k] + x.f_back[k]);
+      force_y += lbdem::lbm::d2q9::ey[list[k].direction] * (x.f_out[k] + x.f_back[k]);
+    }
+  };
+  add(links, exchange);
+  add(wall_links, walls);
+  EXPECT_GT(wall_links.size(), 0u);
   f.set_link_exchange(nullptr);
   const double body_force_total = p.body_force[0] * double(f.fluid_node_count());
   res.expect_against("momentum exchange on walls + obstacle / total body force", force_x / body_force_total,

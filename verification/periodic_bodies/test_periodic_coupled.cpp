@@ -92,6 +92,7 @@ TEST(PeriodicBodies, DiscCrossingTheSideFeelsTheInteriorForce) {
   const double shift = 20 * kDx;
   lbdem::Simulation a(lbdem::load_scene_json(channel(driven_disc(31e-4)))),
       b(lbdem::load_scene_json(channel(driven_disc(31e-4 - shift))));
+  a.coupler()->track_boundary_force(true);
   const int steps = 700;
   double worst_diff = 0, largest = 0, worst_balance = 0;
   double jump_at_crossing = 0, jump_elsewhere = 0;
@@ -160,6 +161,7 @@ TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheSide) {
   const json j = channel(particles, {0.002, 0.0});
   lbdem::Simulation fast(lbdem::load_scene_json(j)), plain(lbdem::load_scene_json(j));
   plain.coupler()->use_reference_mapping();
+  for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
   long events = 0, straddling = 0;
   bool same = true;
   int s = 0;

@@ -121,8 +121,9 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   bodies_.update(dem);
   mapping_.map(bodies_, fluid_, params_.aidun_correction, impulse_loads_, step);
   if (partially_saturated_) solid_fraction_.map(bodies_, fluid_, partial_);
-  // u_w of every link of the current geometry (boundary_links() rebuilds it after the
+  // u_w of every body link of the current geometry (boundary_links() rebuilds it after the
   // events), for eq. (16) in the coming fluid step, and its owner for collect (link_owner_).
+  // The domain walls' links are not in the list: the fluid bounces them back itself.
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   exchange_.velocity.resize(links.size());
   link_owner_.resize(links.size());
@@ -132,18 +133,17 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
     const lbm::BoundaryLink& l = links[std::size_t(k)];
     const std::int32_t b = link_owner(l);
     link_owner_[std::size_t(k)] = b;
-    // A domain wall: its side's velocity. The fluid's solids inside the domain are the
-    // mapping's (kNoBody cannot happen).
+    // The fluid's solids inside the domain are the mapping's (kNoBody cannot happen).
     exchange_.velocity[std::size_t(k)] =
-        b == kDomainWall ? l.velocity
-        : b == kNoBody   ? Vec{0.0, 0.0}
-                         : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                                            l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+        b == kNoBody ? Vec{0.0, 0.0}
+                     : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
+                                        l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
+  // The walls' populations as the coming step will bounce them back (after the refills).
+  if (track_boundary_force_) fluid_.wall_link_populations(wall_exchange_);
 }
 
 std::int32_t Coupler::link_owner(const lbm::BoundaryLink& l) const {
-  if (l.target == lbm::LinkTarget::DomainWall) return kDomainWall;
   if (l.target == lbm::LinkTarget::Shell) {
     // The body whose surface the population meets first: the one it starts inside (an inner
     // link), else the one it enters (an outer link).
@@ -162,15 +162,9 @@ void Coupler::derive_link_owners() {
 template <class S>
 void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  boundary_force_ = {0.0, 0.0};
   for (std::size_t k = 0; k < links.size(); ++k) {
     const lbm::BoundaryLink& l = links[k];
     const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
-    if (l.target == lbm::LinkTarget::DomainWall) {
-      boundary_force_[0] += f[0];
-      boundary_force_[1] += f[1];
-      continue;
-    }
     const int b = link_owner(l);
     if (b < 0) continue;
     if constexpr (!S::keeps_interior_fluid) lacking_.add(bodies_, b, l);
@@ -185,7 +179,6 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   // per link) and each run of consecutive links of one body summed in registers (a body's
   // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  Vec wall{0.0, 0.0};
   Load sum{};
   std::int32_t run = kNoBody;  // the body whose load `sum` holds
   for (std::size_t k = 0; k < links.size(); ++k) {
@@ -193,11 +186,6 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
     if (b == kNoBody) continue;
     const lbm::BoundaryLink& l = links[k];
     const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
-    if (b == kDomainWall) {
-      wall[0] += f[0];
-      wall[1] += f[1];
-      continue;
-    }
     // Integer link counts (lacking_links.hpp): order-free. A shell has the rest pressure of
     // both sides on every link, so it lacks none.
     if constexpr (!S::keeps_interior_fluid) lacking_.add(bodies_, b, l);
@@ -210,7 +198,34 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
   if (run >= 0) link_loads_[std::size_t(run)] = sum;
+}
+
+template <class S>
+void Coupler::collect_walls() {
+  // The domain walls' momentum exchange in their link order, from the populations map() read
+  // before the step (Fluid::wall_link_populations: what the step bounced back there).
+  Vec wall{0.0, 0.0};
+  const std::vector<lbm::BoundaryLink>& links = fluid_.wall_links();
+  if (wall_exchange_.f_out.size() != links.size())
+    throw std::logic_error("Coupler::collect: the wall links changed since map()");
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    const Vec f = S::link_force(links[k].direction, wall_exchange_.velocity[k], wall_exchange_.f_out[k],
+                                wall_exchange_.f_back[k]);
+    wall[0] += f[0];
+    wall[1] += f[1];
+  }
   boundary_force_ = wall;
+}
+
+void Coupler::track_boundary_force(bool on) {
+  track_boundary_force_ = on;
+  if (on) fluid_.wall_link_populations(wall_exchange_);  // for the coming step
+}
+
+Vec Coupler::boundary_force() const {
+  if (!track_boundary_force_)
+    throw std::logic_error("Coupler::boundary_force: call track_boundary_force(true) before the steps");
+  return boundary_force_;
 }
 
 template <class S>
@@ -227,6 +242,7 @@ void Coupler::collect() {
     collect_serial<S>(links);
   else
     collect_by_owner<S>(links);
+  if (track_boundary_force_) collect_walls<S>();
   if constexpr (S::needs_solid_fraction) {
     // The node forces per owning disc in node order (deterministic), torque about R at the
     // node (coupling/psm/scheme.hpp).

@@ -168,6 +168,26 @@ const std::vector<BoundaryLink>& Fluid::boundary_links() {
   return impl_->geo.current_links(params_);
 }
 
+const std::vector<BoundaryLink>& Fluid::wall_links() {
+  return impl_->geo.current_wall_links(params_);
+}
+
+void Fluid::wall_link_populations(LinkExchange& out) {
+  const std::vector<BoundaryLink>& links = wall_links();
+  out.velocity.resize(links.size());
+  out.f_out.resize(links.size());
+  out.f_back.resize(links.size());
+  impl_->visit([&](const auto& e) {
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      const BoundaryLink& l = links[k];
+      const auto [f_out, f_back] = e.bounced_pair(l, l.velocity);
+      out.velocity[k] = l.velocity;
+      out.f_out[k] = double(f_out) + d2q9::w[l.direction];
+      out.f_back[k] = double(f_back) + d2q9::w[l.direction];
+    }
+  });
+}
+
 void Fluid::set_link_exchange(LinkExchange* exchange) {
   impl_->link_exchange = exchange;
 }

@@ -34,6 +34,9 @@ void save_geometry(ArchiveWriter& w, const Geometry& g) {
   w.vector(g.row_runs);
   w.records(g.links);
   w.vector(g.row_links);
+  w.records(g.wall_links);
+  w.vector(g.row_wall_links);
+  w.value(g.wall_version);
   w.vector(g.zou_he_nodes);
   w.value(g.fluid_nodes);
   w.value(g.version);
@@ -53,6 +56,9 @@ void load_geometry(ArchiveReader& r, Geometry& g) {
   r.vector(g.row_runs);
   r.records(g.links);
   r.vector(g.row_links);
+  r.records(g.wall_links);
+  r.vector(g.row_wall_links);
+  r.value(g.wall_version);
   r.vector(g.zou_he_nodes);
   r.value(g.fluid_nodes);
   r.value(g.version);
@@ -70,9 +76,10 @@ void load_geometry(ArchiveReader& r, Geometry& g) {
   for (const auto& run : g.runs)
     if (!inside(run.x_begin, run.y) || !inside(run.x_end, run.y) || run.x_begin > run.x_end)
       throw CheckpointError("the checkpoint's fluid runs lie outside the lattice");
-  for (const auto& l : g.links)
-    if (!g.inside(l.x, l.y) || l.direction < 0 || l.direction >= d2q9::Q || !inside(l.solid_x(), l.solid_y()))
-      throw CheckpointError("the checkpoint's boundary links lie outside the lattice");
+  for (const auto* list : {&g.links, &g.wall_links})
+    for (const auto& l : *list)
+      if (!g.inside(l.x, l.y) || l.direction < 0 || l.direction >= d2q9::Q || !inside(l.solid_x(), l.solid_y()))
+        throw CheckpointError("the checkpoint's boundary links lie outside the lattice");
   for (const auto& z : g.zou_he_nodes)
     if (!g.inside(z.x, z.y)) throw CheckpointError("the checkpoint's Zou-He nodes lie outside the lattice");
   for (const auto& c : g.changes)
@@ -86,7 +93,8 @@ void load_geometry(ArchiveReader& r, Geometry& g) {
       if (rows[y] < 0 || std::size_t(rows[y]) > n || (y > 0 && rows[y] < rows[y - 1])) return false;
     return true;
   };
-  if (!rows_ok(g.row_runs, g.runs.size()) || !rows_ok(g.row_links, g.links.size()))
+  if (!rows_ok(g.row_runs, g.runs.size()) || !rows_ok(g.row_links, g.links.size()) ||
+      !rows_ok(g.row_wall_links, g.wall_links.size()))
     throw CheckpointError("the checkpoint's fluid row tables do not match the lattice");
 }
 

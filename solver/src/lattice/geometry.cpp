@@ -36,9 +36,11 @@ int Geometry::zou_he_side(int x, int y, const FluidParams& p) const {
     links.push_back({x, y, a, LinkTarget::Shell, Vec{0.0, 0.0}});
     return;
   }
-  const bool body = inside(sx, sy) || flag(sx, sy) == kPeriodicHalo;  // across a side: bodies_across
-  const LinkTarget target = body ? LinkTarget::Solid : LinkTarget::DomainWall;
-  links.push_back({x, y, a, target, solid_velocity[solid_id(sx, sy)]});
+  if (wall_target(sx, sy)) {
+    wall_links.push_back({x, y, a, LinkTarget::DomainWall, solid_velocity[solid_id(sx, sy)]});
+    return;
+  }
+  links.push_back({x, y, a, LinkTarget::Solid, solid_velocity[solid_id(sx, sy)]});  // across a side: bodies_across
 }
 
 void Geometry::set_zone(int x, int y, std::int32_t z) {
@@ -79,10 +81,10 @@ void Geometry::rebuild(const FluidParams& p) {
   dirty = false;
 }
 
-void Geometry::add_node_links(int x, int y) {
+void Geometry::add_node_links(int x, int y, bool walls) {
   if (!fluid_like(x, y)) return;
   for (int a = 1; a < d2q9::Q; ++a)
-    if (is_link(x, y, a)) add_link(x, y, a);
+    if (is_link(x, y, a) && wall_target(x + d2q9::ex[a], y + d2q9::ey[a]) == walls) add_link(x, y, a);
 }
 
 void Geometry::add_row_runs(int y) {
@@ -99,12 +101,15 @@ void Geometry::rebuild_all(const FluidParams& p) {
   runs.clear();
   row_runs.assign(static_cast<std::size_t>(ny) + 1, 0);
   row_links.assign(static_cast<std::size_t>(ny) + 1, 0);
+  row_wall_links.assign(static_cast<std::size_t>(ny) + 1, 0);
   links.clear();
+  wall_links.clear();
   zou_he_nodes.clear();
   fluid_nodes = 0;
   for (int y = 0; y < ny; ++y) {
     row_runs[y] = static_cast<int>(runs.size());
     row_links[y] = static_cast<int>(links.size());
+    row_wall_links[y] = static_cast<int>(wall_links.size());
     add_row_runs(y);
     for (int xx = 0; xx < nx; ++xx) {
       if (!fluid_like(xx, y)) continue;
@@ -121,6 +126,8 @@ void Geometry::rebuild_all(const FluidParams& p) {
   }
   row_runs[ny] = static_cast<int>(runs.size());
   row_links[ny] = static_cast<int>(links.size());
+  row_wall_links[ny] = static_cast<int>(wall_links.size());
+  ++wall_version;
 }
 
 const std::vector<BoundaryLink>& Geometry::current_links(const FluidParams& p) {
@@ -131,6 +138,11 @@ const std::vector<BoundaryLink>& Geometry::current_links(const FluidParams& p) {
     link_velocity_version = version;
   }
   return links;
+}
+
+const std::vector<BoundaryLink>& Geometry::current_wall_links(const FluidParams& p) {
+  if (dirty) rebuild(p);
+  return wall_links;  // the halo's velocities are set once (boundary/halo.hpp)
 }
 
 }  // namespace lbdem::lbm

@@ -6,17 +6,20 @@
 // the wall velocity at the link. The value goes into the solid node's ᾱ slot, which is exactly
 // where x_f pulls f_ᾱ from, so the stream–collide kernel needs no branch.
 //
-// Three ways through the list, one rule:
-//  - plain (the fluid alone): links into resting solids (e_α·u_w = 0) are a copy between two
-//    precomputed offsets, done by the kernel just before it updates the fluid row of the link
-//    (resting_links_of_row), while the lines are in cache anyway; a separate pass over the
-//    lattice missed the cache twice per link. Links into moving solids take the general rule;
+// Three ways through the lists (the bodies' links and the domain walls', geometry.hpp), one rule:
+//  - plain (the fluid alone, and the domain walls always): links into resting solids
+//    (e_α·u_w = 0) are a copy between two precomputed offsets, done by the kernel just before
+//    it updates the fluid row of the link (resting_links_of_row), while the lines are in cache
+//    anyway; a separate pass over the lattice missed the cache twice per link. Links into
+//    moving solids take the general rule;
 //  - reference: every link through the general rule, serially (what the plain path is tested
 //    against);
-//  - exchange (the coupling's batch form, Fluid::LinkExchange): u_w per link in, f̃_α(x_f, t)
-//    and f_ᾱ(x_f, t+1) per link out — the two terms of the momentum exchange (eq. 17). The fast
-//    path does them in the kernel's row pass too (exchange_links_of_row), the reference in a
-//    pass of its own before the kernel.
+//  - exchange (the coupling's batch form, Fluid::LinkExchange), on the bodies' links only: u_w
+//    per link in, f̃_α(x_f, t) and f_ᾱ(x_f, t+1) per link out — the two terms of the momentum
+//    exchange (eq. 17). The fast path does them in the kernel's row pass too
+//    (exchange_links_of_row), the reference in a pass of its own before the kernel. The walls
+//    stay plain, indexed again only when their own list changes (Geometry::wall_version), so
+//    a coupled step does not pay for the box's links.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -82,42 +85,38 @@ class BounceBack {
   void apply(Populations<T>& p, const Geometry& geo, LinkExchange* exchange) {
     resting_in_kernel_ = false;
     exchange_in_kernel_ = nullptr;
-    if (exchange) {
-      const auto n = static_cast<std::ptrdiff_t>(geo.links.size());
-      if (exchange->velocity.size() != geo.links.size())
-        throw std::logic_error("lbm::Fluid: the link exchange does not match the current boundary links");
-      exchange->f_out.resize(geo.links.size());
-      exchange->f_back.resize(geo.links.size());
-      if (geo.shell_links > 0) {
-        shell_exchange(p, geo, *exchange);
-        return;
-      }
-      if (!Reference) {
-        // The fast path does the links of each row in the kernel, just before the row
-        // (exchange_links_of_row): a separate pass missed the cache on each of the nine
-        // directions of every link's fluid node (measured 22 % of a coupled step, 576 discs).
-        exchange_in_kernel_ = exchange;
-        return;
-      }
-      // The links are independent (each writes its own solid slot).
+    if (!exchange) {
+      if (geo.shell_links > 0)
+        throw std::logic_error("lbm::Fluid: shell links (zones) need the coupling's link exchange");
+      plain<Reference>(p, geo, /*bodies=*/true);
+      return;
+    }
+    // The domain walls' links as the plain fluid's (outside the exchange), the bodies' through it.
+    const auto n = static_cast<std::ptrdiff_t>(geo.links.size());
+    if (exchange->velocity.size() != geo.links.size())
+      throw std::logic_error("lbm::Fluid: the link exchange does not match the current boundary links");
+    exchange->f_out.resize(geo.links.size());
+    exchange->f_back.resize(geo.links.size());
+    plain<Reference>(p, geo, /*bodies=*/false);
+    if (geo.shell_links > 0) {
+      shell_exchange(p, geo, *exchange);
+      return;
+    }
+    if (!Reference) {
+      // The fast path does the links of each row in the kernel, just before the row
+      // (exchange_links_of_row): a separate pass missed the cache on each of the nine
+      // directions of every link's fluid node (measured 22 % of a coupled step, 576 discs).
+      exchange_in_kernel_ = exchange;
+      return;
+    }
+    // The links are independent (each writes its own solid slot).
 #pragma omp parallel for schedule(static) if (n > 16384)
-      for (std::ptrdiff_t k = 0; k < n; ++k) {
-        const BoundaryLink& l = geo.links[std::size_t(k)];
-        const auto [f_out, f_back] = bounce_back_link(p, l, exchange->velocity[std::size_t(k)]);
-        exchange->f_out[std::size_t(k)] = double(f_out) + d2q9::w[l.direction];
-        exchange->f_back[std::size_t(k)] = double(f_back) + d2q9::w[l.direction];
-      }
-      return;
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const BoundaryLink& l = geo.links[std::size_t(k)];
+      const auto [f_out, f_back] = bounce_back_link(p, l, exchange->velocity[std::size_t(k)]);
+      exchange->f_out[std::size_t(k)] = double(f_out) + d2q9::w[l.direction];
+      exchange->f_back[std::size_t(k)] = double(f_back) + d2q9::w[l.direction];
     }
-    if (geo.shell_links > 0)
-      throw std::logic_error("lbm::Fluid: shell links (zones) need the coupling's link exchange");
-    if (Reference) {
-      for (const BoundaryLink& l : geo.links) general(p, geo, l);
-      return;
-    }
-    if (version_ != geo.version) index_links(p, geo);
-    resting_in_kernel_ = true;
-    for (const std::size_t k : moving_) general(p, geo, geo.links[k]);
   }
 
   /// Whether the kernel that follows must copy the resting links (and clears the request).
@@ -218,32 +217,52 @@ class BounceBack {
     bounce_back_link(p, l, geo.solid_velocity[geo.solid_id(l.solid_x(), l.solid_y())]);
   }
 
+  /// The plain rule on the wall links and, with `bodies`, on the bodies' links too: the
+  /// reference serially, the fast path with the resting ones left to the kernel's row pass.
+  template <bool Reference>
+  void plain(Populations<T>& p, const Geometry& geo, bool bodies) {
+    if (Reference) {
+      for (const BoundaryLink& l : geo.wall_links) general(p, geo, l);
+      if (bodies)
+        for (const BoundaryLink& l : geo.links) general(p, geo, l);
+      return;
+    }
+    // The walls alone are indexed again only when their list changes (a node next to a side);
+    // with the bodies' links, whenever the geometry does.
+    const std::uint64_t version = bodies ? geo.version : geo.wall_version;
+    if (version_ != version || indexed_bodies_ != bodies) index_links(p, geo, bodies);
+    version_ = version;
+    indexed_bodies_ = bodies;
+    resting_in_kernel_ = !resting_.empty();
+    for (const BoundaryLink& l : moving_) general(p, geo, l);
+  }
+
   /// Resting links as offsets from dir(0) (from = α·size + x_f, to = ᾱ·size + x_s, the same in
-  /// both lattices), moving ones as indices into the link list.
-  void index_links(const Populations<T>& p, const Geometry& geo) {
+  /// both lattices), by row of the fluid node (the walls' before the bodies' in a row); moving
+  /// ones as copies of the link.
+  void index_links(const Populations<T>& p, const Geometry& geo, bool bodies) {
     resting_.clear();
     moving_.clear();
     resting_row_.assign(static_cast<std::size_t>(geo.ny) + 1, 0);
     const std::size_t size = p.size();
-    for (std::size_t k = 0; k < geo.links.size(); ++k) {
-      const BoundaryLink& l = geo.links[k];
-      const Vec& u = geo.solid_velocity[geo.solid_id(l.solid_x(), l.solid_y())];
-      if (d2q9::ex[l.direction] * u[0] + d2q9::ey[l.direction] * u[1] != 0.0) {
-        moving_.push_back(k);
-      } else {
-        fluid_row_.push_back(l.y);
-        resting_.push_back({static_cast<std::size_t>(l.direction) * size + p.index(l.x, l.y),
-                            static_cast<std::size_t>(d2q9::opposite[l.direction]) * size +
-                                p.index(l.solid_x(), l.solid_y())});
+    auto add = [&](const std::vector<BoundaryLink>& list, const std::vector<int>& rows, int y) {
+      for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k) {
+        const BoundaryLink& l = list[std::size_t(k)];
+        const Vec& u = geo.solid_velocity[geo.solid_id(l.solid_x(), l.solid_y())];
+        if (d2q9::ex[l.direction] * u[0] + d2q9::ey[l.direction] * u[1] != 0.0)
+          moving_.push_back(l);
+        else
+          resting_.push_back({static_cast<std::size_t>(l.direction) * size + p.index(l.x, l.y),
+                              static_cast<std::size_t>(d2q9::opposite[l.direction]) * size +
+                                  p.index(l.solid_x(), l.solid_y())});
       }
+    };
+    for (int y = 0; y < geo.ny; ++y) {
+      resting_row_[std::size_t(y)] = static_cast<int>(resting_.size());
+      add(geo.wall_links, geo.row_wall_links, y);
+      if (bodies) add(geo.links, geo.row_links, y);
     }
-    // geo.links is in row order of the fluid node: offsets of each row's resting links.
-    for (std::size_t k = 0, y = 0; y <= static_cast<std::size_t>(geo.ny); ++y) {
-      while (k < resting_.size() && fluid_row_[k] < static_cast<int>(y)) ++k;
-      resting_row_[y] = static_cast<int>(k);
-    }
-    fluid_row_.clear();
-    version_ = geo.version;
+    resting_row_[std::size_t(geo.ny)] = static_cast<int>(resting_.size());
   }
 
   struct Offsets {
@@ -251,9 +270,9 @@ class BounceBack {
   };
   std::vector<T> back_;  // shell_exchange's bounced values between its two passes
   std::vector<Offsets> resting_;
-  std::vector<std::size_t> moving_;
+  std::vector<BoundaryLink> moving_;
   std::vector<int> resting_row_;  // resting_[resting_row_[y] .. resting_row_[y + 1]]: fluid row y
-  std::vector<int> fluid_row_;    // scratch of index_links
+  bool indexed_bodies_ = true;    // whether the index holds the bodies' links as well
   bool resting_in_kernel_ = false;
   LinkExchange* exchange_in_kernel_ = nullptr;
   std::uint64_t version_ = ~std::uint64_t(0);

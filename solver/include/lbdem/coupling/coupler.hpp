@@ -28,8 +28,10 @@
 // stability map measured it (params.hpp); the paper's single-step force is force_averaging = 1
 // (at the paper's τ = 1 the mode is damped at once, and the two agree).
 //
-// Domain-wall links (the box's own bounce-back sides) are summed into boundary_force() so that
-// the total momentum balance can be checked.
+// Domain-wall links (the box's own bounce-back sides) are the fluid's: they are not in the link
+// exchange, so a coupled step costs what the bodies' links cost. With track_boundary_force
+// their momentum exchange is summed into boundary_force(), so that the total momentum balance
+// can be checked (the tests do; it costs a pass over the wall links per step).
 //
 // A scheme with needs_solid_fraction (psm, coupling/psm/scheme.hpp): the mapping makes solid
 // nodes of the walls only; map() then writes the discs' solid fraction and u_s per node into
@@ -118,8 +120,12 @@ class Coupler {
   /// The rest pressure on the links body b lacks in the last fluid step (lacking_links.hpp),
   /// added to its load by apply(); zero for a wall and for a disc that touches no solid.
   Load lacking_link_load(int b) const { return lacking_.load(bodies_, b); }
-  /// Momentum exchange of the last fluid step on the domain's own bounce-back sides.
-  Vec boundary_force() const { return boundary_force_; }
+  /// Momentum exchange of the last fluid step on the domain's own bounce-back sides; throws
+  /// std::logic_error unless track_boundary_force(true) was called before the step.
+  Vec boundary_force() const;
+  /// Sum the domain walls' momentum exchange every step (off by default: nothing in a run
+  /// reads it). Call it after initialise() and before the steps.
+  void track_boundary_force(bool on);
   std::int64_t covered_last_map() const { return mapping_.covered(); }
   std::int64_t uncovered_last_map() const { return mapping_.uncovered(); }
   std::int64_t uncovered_far_last_map() const { return mapping_.uncovered_far(); }
@@ -138,10 +144,12 @@ class Coupler {
   void collect_serial(const std::vector<lbm::BoundaryLink>& links);
   template <class S>
   void collect_by_owner(const std::vector<lbm::BoundaryLink>& links);
+  template <class S>
+  void collect_walls();  // boundary_force_ from wall_exchange_
   int owner_of(const lbm::BoundaryLink& l) const;  // the body owning a Solid link's node
-  /// Per link of the current list: its body, kNoBody or kDomainWall. map() derives it in its
-  /// parallel loop, load() for the restored list (derive_link_owners), both through link_owner.
-  static constexpr std::int32_t kNoBody = -1, kDomainWall = -2;
+  /// Per link of the current list: its body or kNoBody. map() derives it in its parallel loop,
+  /// load() for the restored list (derive_link_owners), both through link_owner.
+  static constexpr std::int32_t kNoBody = -1;
   std::int32_t link_owner(const lbm::BoundaryLink& l) const;
   void derive_link_owners();
   std::vector<std::int32_t> link_owner_;
@@ -149,6 +157,8 @@ class Coupler {
 
   lbm::Fluid& fluid_;
   lbm::LinkExchange exchange_;
+  lbm::LinkExchange wall_exchange_;  // the wall links' populations (track_boundary_force)
+  bool track_boundary_force_ = false;
   Units units_;
   CouplingParams params_;
   BackgroundPressure background_;

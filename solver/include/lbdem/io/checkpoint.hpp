@@ -19,7 +19,7 @@
 
 namespace lbdem::io {
 
-inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the fluid's zones (Ladd's shell)
+inline constexpr std::uint32_t kCheckpointFormat = 3;  // 2: the fluid's zones (Ladd's shell); 3: its wall links apart
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 struct CheckpointHeader {

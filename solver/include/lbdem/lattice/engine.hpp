@@ -92,6 +92,8 @@ class Engine {
     // Post-collision storage: Σ f̃ e = ρu + F/2 (collision/collision.hpp).
     return {rho, (jx - 0.5 * params_.body_force[0]) / rho, (jy - 0.5 * params_.body_force[1]) / rho};
   }
+  /// Eq. (16)'s (f̃_α, f_ᾱ) of link l from the current state (boundary/bounce_back.hpp).
+  std::pair<T, T> bounced_pair(const BoundaryLink& l, const Vec& u_w) const { return lbm::bounced_pair(a_, l, u_w); }
   double population(int x, int y, int i) const { return double(a_.at(i, a_.index(x, y))) + d2q9::w[i]; }
   void set_population(int x, int y, int i, double f) { a_.at(i, a_.index(x, y)) = T(f - d2q9::w[i]); }
   void set_equilibrium(int x, int y, double rho, Vec u) {

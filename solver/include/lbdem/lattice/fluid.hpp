@@ -128,9 +128,19 @@ class Fluid {
   /// solid node at one edge bounds the fluid at the other (Geometry::bodies_across). Throws
   /// std::invalid_argument for an axis that is not periodic.
   void set_periodic_bodies(std::array<bool, 2> axes);
-  /// The current boundary links, domain walls included (rebuilt if the geometry changed), in
-  /// row-major order of the fluid node, each with the velocity stored for its solid node.
+  /// The current boundary links into solid nodes inside the domain (and their images across
+  /// periodic sides) and across shells, the domain walls' not included (rebuilt if the geometry
+  /// changed), in row-major order of the fluid node, each with the velocity stored for its
+  /// solid node.
   const std::vector<BoundaryLink>& boundary_links();
+  /// The links into the domain's bounce-back sides (LinkTarget::DomainWall), in the same order.
+  /// The step bounces them back as the plain fluid does, outside the link exchange.
+  const std::vector<BoundaryLink>& wall_links();
+  /// f̃_α(x_f, t) and the bounced f_ᾱ(x_f, t+1) (full values, eq. 16 with each side's velocity)
+  /// of every wall link, from the current state: what the next step will bounce back there
+  /// (the domain walls' momentum exchange, read before the step). `out.velocity` gets the
+  /// links' velocities.
+  void wall_link_populations(LinkExchange& out);
   /// The batch link exchange (boundary/bounce_back.hpp): before a step, velocity[k] is u_w of
   /// link k of boundary_links() (call it after the last set_solid, so that the list is
   /// current); the step writes f̃_α(x_f, t) and the bounced f_ᾱ(x_f, t+1) of every link (full

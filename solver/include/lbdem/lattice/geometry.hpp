@@ -51,8 +51,16 @@ struct Geometry {
   // derived
   std::vector<FluidRun> runs;
   std::vector<int> row_runs;
-  std::vector<BoundaryLink> links;  // in row-major order of the fluid node
-  std::vector<int> row_links;       // the links of row y: row_links[y] .. row_links[y + 1]
+  // The boundary links in two lists, each in row-major order of the fluid node (then by
+  // direction): `links` into the solids inside the domain and across periodic sides (Solid,
+  // Shell: the bodies of the coupling, whose links change as they move), `wall_links` into the
+  // domain's bounce-back sides (DomainWall: fixed unless a node next to a side changes). The
+  // coupling exchanges on `links` only; the walls keep the plain fluid's copy in the kernel,
+  // so a coupled step costs what its bodies' links cost, not the box's (issue 11).
+  std::vector<BoundaryLink> links;
+  std::vector<int> row_links;  // the links of row y: row_links[y] .. row_links[y + 1]
+  std::vector<BoundaryLink> wall_links;
+  std::vector<int> row_wall_links;
   struct ZouHeNode {
     int x, y, side;
   };
@@ -60,6 +68,7 @@ struct Geometry {
   std::size_t fluid_nodes = 0;
   std::uint64_t version = 0;  // incremented by every rebuild and every change of a solid velocity
   std::uint64_t link_velocity_version = ~std::uint64_t(0);  // version the links' velocities are of
+  std::uint64_t wall_version = 0;  // incremented whenever wall_links change
   /// Update only what the changed nodes touch (geometry_update.cpp); false: always the full
   /// rebuild, the plain reference path the update is tested against.
   bool incremental = true;
@@ -123,6 +132,9 @@ struct Geometry {
     const int sx = x + d2q9::ex[a], sy = y + d2q9::ey[a];
     return link_into_solid(sx, sy) || (!zone.empty() && crosses_shell(x, y, sx, sy));
   }
+  /// Whether a boundary link into (sx, sy) is a domain wall's: a solid halo node (a link into
+  /// the periodic halo is a body's image, bodies_across).
+  bool wall_target(int sx, int sy) const { return !inside(sx, sy) && flag(sx, sy) != kPeriodicHalo; }
   /// Sets the zone of (x, y) inside the domain (enabling zones), recording the change.
   void set_zone(int x, int y, std::int32_t z);
 
@@ -138,17 +150,23 @@ struct Geometry {
   /// The same result from the recorded changes: the runs of the rows with a changed node, the
   /// links of the changed nodes and their neighbours, the rest copied (geometry_update.cpp).
   void update();
-  /// The link list, rebuilt if the flags changed, with the current solid velocities.
+  /// The body links (`links`), rebuilt if the flags changed, with the current solid velocities.
   const std::vector<BoundaryLink>& current_links(const FluidParams& p);
+  /// The domain walls' links, rebuilt if the flags changed.
+  const std::vector<BoundaryLink>& current_wall_links(const FluidParams& p);
 
  private:
   void add_link(int x, int y, int a);
-  // update()'s scratch: the lists before the update, and the nodes it touches.
+  // update()'s scratch: the lists before the update, and the nodes it touches (edge_nodes_:
+  // those on the domain's edge, the only ones with wall links).
   std::vector<FluidRun> old_runs_;
   std::vector<BoundaryLink> old_links_;
   std::vector<int> old_row_runs_, old_row_links_, rows_;
-  std::vector<std::uint32_t> nodes_;
-  void add_node_links(int x, int y);
+  std::vector<std::uint32_t> nodes_, edge_nodes_;
+  /// The links of (x, y) of one list: the domain walls' (walls) or the bodies'.
+  void add_node_links(int x, int y, bool walls);
+  void merge_links(std::vector<BoundaryLink>& list, std::vector<int>& row_index,
+                   const std::vector<std::uint32_t>& nodes, bool walls);
   void add_row_runs(int y);
 };
 
