@@ -416,6 +416,13 @@ void incremental_against_full(const std::string& scheme) {
                          {"radius", (5.5 + 0.5 * i) * 1e-4},
                          {"velocity", {0.002 * ((i % 3) - 1), i % 2 ? 0.001 : -0.001}},
                          {"angular_velocity", 4.0 * (i % 2 ? 1.0 : -1.0)}});
+  // One more disc sliding down beside the domain's x_max side: it covers and uncovers the
+  // edge column, whose domain-wall links the incremental update then merges again.
+  particles.push_back({{"material", "grain"},
+                       {"position", {61.0e-4, 40.0e-4}},
+                       {"radius", 2.8e-4},
+                       {"velocity", {0.0, -0.002}},
+                       {"angular_velocity", 1.0}});
   json j = {
       {"schema_version", 1},
       {"name", "packing"},
@@ -435,10 +442,13 @@ void incremental_against_full(const std::string& scheme) {
   for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
   long events = 0;
   bool same = true;
+  std::size_t fewest_wall_links = ~std::size_t(0), most_wall_links = 0;
   for (int s = 0; s < 150 && same; ++s) {
     fast.step(), plain.step();
     const auto* a = fast.coupler();
     events += a->covered_last_map() + a->uncovered_last_map();
+    fewest_wall_links = std::min(fewest_wall_links, fast.fluid()->wall_links().size());
+    most_wall_links = std::max(most_wall_links, fast.fluid()->wall_links().size());
     same = lbdem::verify::same_coupled_state(fast, plain);
     EXPECT_TRUE(same) << "step " << s;
   }
@@ -446,6 +456,9 @@ void incremental_against_full(const std::string& scheme) {
   const auto& pb = plain.dem()->particles();
   for (std::size_t i = 0; i < pa.x.size(); ++i) EXPECT_EQ(pa.x[i], pb.x[i]) << i;
   EXPECT_GT(events, 1000);  // the packing covers and uncovers nodes throughout
+  // (With ladd_shell the edge nodes stay fluid, only their zone changes: the walls' links stay.)
+  if (scheme != "ladd_shell")
+    EXPECT_LT(fewest_wall_links, most_wall_links) << "no node next to the side changed: the walls' merge is untested";
   const std::string which = scheme == "ladd_shell" ? " (ladd_shell: zone changes)" : "";
   results().inform("incremental map against the full rebuild" + which + ": nodes covered + uncovered in 150 steps",
                    double(events));
