@@ -64,8 +64,9 @@ json scene(int diameter, bool particles) {
 /// benchmark's own time), and sets the counters. Alternating step by step, both see the same
 /// load on a shared machine, so that their ratios hold when the absolute times do not.
 void run_pair(benchmark::State& state, lbdem::Simulation& sim, lbdem::Simulation& fluid_only) {
-  sim.step();  // the first map of every node, not part of the steady cost
-  fluid_only.step();
+  // Warm-up, not part of the steady cost: the first step (the constructor's map of every node)
+  // and the first incremental maps.
+  for (int k = 0; k < 3; ++k) sim.step(), fluid_only.step();
   const lbdem::Timers t0 = sim.timers(), f0 = fluid_only.timers();
   long steps = 0;
   for (auto _ : state) {
@@ -114,17 +115,29 @@ void BM_CoupledStepScheme(benchmark::State& state) {
 }
 
 // The shipped scenes of the measurements, from their start: the settling disc of Feng
-// et al. (1600 × 160) and the drafting–kissing–tumbling pair (800 × 200); fluid_only is the
-// same scene without its solids. (Sand production starts with a frozen fluid: its coupled
-// steps come after the consolidation, beyond what a benchmark runs.)
-const char* const kScenes[] = {"settling_feng1994", "dkt_paper"};
+// et al. (1600 × 160), the drafting–kissing–tumbling pair (800 × 200) and the sand-production
+// sample at the paper's resolution (1356 × 1396, 480 bonded grains of 64.5 δx before the
+// excavation); fluid_only is the same scene without its solids. The sand scene starts with a
+// frozen fluid (its coupled steps come after the consolidation, beyond what a benchmark runs),
+// so here its loading programme is dropped: the packing as generated, bonded, coupled from
+// the first step under the scene's pressure gradient, the grains almost at rest (a lower bound
+// of the mapping's cost during the loading, where the grains creep; the moving packing above
+// is the upper one).
+const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production"};
 
 void BM_CoupledScene(benchmark::State& state) {
   const std::string path = std::string(LBDEM_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
   state.SetLabel(kScenes[state.range(0)]);
-  lbdem::Simulation sim(lbdem::load_scene_file(path));
-  json j = lbdem::resolved_scene_json(lbdem::load_scene_file(path));
-  for (const char* key : {"solids", "coupling", "bonds", "loading"}) j.erase(key);
+  json coupled = lbdem::resolved_scene_json(lbdem::load_scene_file(path));
+  coupled.erase("loading");
+  if (coupled.contains("bonds")) {  // bonded from the start
+    coupled["bonds"]["install"] = "at_start";
+    coupled["bonds"].erase("after_stage");
+  }
+  coupled["stop"] = {{"steps", 1}};
+  lbdem::Simulation sim(lbdem::load_scene_json(coupled));
+  json j = coupled;
+  for (const char* key : {"solids", "coupling", "bonds"}) j.erase(key);
   lbdem::Simulation fluid_only(lbdem::load_scene_json(j));
   run_pair(state, sim, fluid_only);
 }
@@ -136,6 +149,6 @@ BENCHMARK(BM_CoupledStepScheme)
     ->ArgsProduct({{16, 32, 64}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_CoupledScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CoupledScene)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

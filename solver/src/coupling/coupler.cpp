@@ -94,6 +94,16 @@ int Coupler::owner_of(const lbm::BoundaryLink& l) const {
   return mapping_.owner(x, y);
 }
 
+inline std::int32_t Coupler::link_owner(const lbm::BoundaryLink& l) const {
+  if (l.target == lbm::LinkTarget::Shell) {
+    // The body whose surface the population meets first: the one it starts inside (an inner
+    // link), else the one it enters (an outer link).
+    const std::int32_t inside = mapping_.owner(l.x, l.y);
+    if (inside != Mapping::kNone) return inside;
+  }
+  return std::max(kNoBody, std::int32_t(owner_of(l)));
+}
+
 void Coupler::initialise(const dem::DemSystem& dem) {
   start(dem);
   if (interior_fluid_) {
@@ -143,16 +153,6 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   if (track_boundary_force_) fluid_.wall_link_populations(wall_exchange_);
 }
 
-std::int32_t Coupler::link_owner(const lbm::BoundaryLink& l) const {
-  if (l.target == lbm::LinkTarget::Shell) {
-    // The body whose surface the population meets first: the one it starts inside (an inner
-    // link), else the one it enters (an outer link).
-    const std::int32_t inside = mapping_.owner(l.x, l.y);
-    if (inside != Mapping::kNone) return inside;
-  }
-  return std::max(kNoBody, std::int32_t(owner_of(l)));
-}
-
 void Coupler::derive_link_owners() {
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   link_owner_.resize(links.size());
@@ -178,6 +178,8 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   // collect_serial's adds in its order, bit for bit, with the owners map() found (no lookup
   // per link) and each run of consecutive links of one body summed in registers (a body's
   // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
+  // (Measured: splitting the bodies between two threads, each scanning the whole list for its
+  // own, was no faster; the skip of the other thread's bodies mispredicts, sand scene.)
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
   Load sum{};
   std::int32_t run = kNoBody;  // the body whose load `sum` holds

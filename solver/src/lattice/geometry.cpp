@@ -128,6 +128,14 @@ void Geometry::rebuild_all(const FluidParams& p) {
   row_links[ny] = static_cast<int>(links.size());
   row_wall_links[ny] = static_cast<int>(wall_links.size());
   ++wall_version;
+  // update() swaps each list with its scratch copy and refills it: give the scratch the lists'
+  // size (and some) and touch it now, in this one-off full rebuild, so that the first update
+  // does not grow it and fault its pages in (measured: 74 ms once, in the sand-production scene
+  // at the paper's resolution, against 0.8 ms for the updates after it).
+  old_links_.assign(links.size() + links.size() / 4 + 64, BoundaryLink{});
+  old_links_.clear();
+  old_runs_.assign(runs.size() + runs.size() / 4 + 64, FluidRun{});
+  old_runs_.clear();
 }
 
 const std::vector<BoundaryLink>& Geometry::current_links(const FluidParams& p) {
