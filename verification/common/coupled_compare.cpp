@@ -22,8 +22,7 @@ bool same_coupled_state(Simulation& fast, Simulation& plain) {
     if (la.size() != lb.size()) return false;
     for (std::size_t k = 0; k < la.size(); ++k)
       if (la[k].x != lb[k].x || la[k].y != lb[k].y || la[k].direction != lb[k].direction ||
-          la[k].target != lb[k].target || la[k].velocity[0] != lb[k].velocity[0] ||
-          la[k].velocity[1] != lb[k].velocity[1])
+          la[k].target != lb[k].target || fast.fluid()->link_velocity(la[k]) != plain.fluid()->link_velocity(lb[k]))
         return false;
   }
   const auto* fa = fast.fluid();

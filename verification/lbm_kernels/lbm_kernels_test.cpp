@@ -158,7 +158,7 @@ TEST(LbmKernels, LinkExchangeFastEqualsReference) {
             const auto& links = f->boundary_links();
             x->velocity.resize(links.size());
             for (std::size_t k = 0; k < links.size(); ++k)  // resting every third link
-              x->velocity[k] = k % 3 == 0 ? links[k].velocity
+              x->velocity[k] = k % 3 == 0 ? f->link_velocity(links[k])
                                           : lbdem::lbm::Vec{0.02 * std::sin(0.1 * double(k + s)), -0.01};
           }
           fast.step();
@@ -299,7 +299,7 @@ TEST(LbmKernels, LinkExchangeGivesMomentumExchangeBalancingTheBodyForce) {
   // through the link exchange, the walls' read before the step (Fluid::wall_link_populations).
   const auto& links = f.boundary_links();
   Fluid::LinkExchange exchange, walls;
-  for (const auto& l : links) exchange.velocity.push_back(l.velocity);
+  for (const auto& l : links) exchange.velocity.push_back(f.link_velocity(l));
   f.wall_link_populations(walls);
   const auto wall_links = f.wall_links();
   f.set_link_exchange(&exchange);

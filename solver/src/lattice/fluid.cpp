@@ -168,6 +168,10 @@ const std::vector<BoundaryLink>& Fluid::boundary_links() {
   return impl_->geo.current_links(params_);
 }
 
+Vec Fluid::link_velocity(const BoundaryLink& l) const {
+  return impl_->geo.link_velocity(l);
+}
+
 const std::vector<BoundaryLink>& Fluid::wall_links() {
   return impl_->geo.current_wall_links(params_);
 }
@@ -180,8 +184,9 @@ void Fluid::wall_link_populations(LinkExchange& out) {
   impl_->visit([&](const auto& e) {
     for (std::size_t k = 0; k < links.size(); ++k) {
       const BoundaryLink& l = links[k];
-      const auto [f_out, f_back] = e.bounced_pair(l, l.velocity);
-      out.velocity[k] = l.velocity;
+      const Vec u = impl_->geo.link_velocity(l);
+      const auto [f_out, f_back] = e.bounced_pair(l, u);
+      out.velocity[k] = u;
       out.f_out[k] = double(f_out) + d2q9::w[l.direction];
       out.f_back[k] = double(f_back) + d2q9::w[l.direction];
     }

@@ -16,7 +16,7 @@ namespace lbdem::lbm {
 template <class A, class L>
 requires std::same_as<std::remove_const_t<L>, BoundaryLink>
 static void archive_fields(A& a, L& l) {
-  a.field(l.x), a.field(l.y), a.field(l.direction), a.field(l.target), a.field(l.velocity);
+  a.field(l.x), a.field(l.y), a.field(l.direction), a.field(l.target);
 }
 template <class A, class C>
 requires std::same_as<std::remove_const_t<C>, Geometry::Change>
@@ -40,7 +40,6 @@ void save_geometry(ArchiveWriter& w, const Geometry& g) {
   w.vector(g.zou_he_nodes);
   w.value(g.fluid_nodes);
   w.value(g.version);
-  w.value(g.link_velocity_version);
   w.value(g.incremental);
   w.records(g.changes);
   w.value(g.whole);
@@ -62,7 +61,6 @@ void load_geometry(ArchiveReader& r, Geometry& g) {
   r.vector(g.zou_he_nodes);
   r.value(g.fluid_nodes);
   r.value(g.version);
-  r.value(g.link_velocity_version);
   r.value(g.incremental);
   r.records(g.changes);
   r.value(g.whole);

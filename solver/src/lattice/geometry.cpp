@@ -33,14 +33,14 @@ int Geometry::zou_he_side(int x, int y, const FluidParams& p) const {
 [[gnu::noinline]] void Geometry::add_link(int x, int y, int a) {
   const int sx = x + d2q9::ex[a], sy = y + d2q9::ey[a];
   if (!zone.empty() && !link_into_solid(sx, sy)) {  // a shell between two fluid nodes
-    links.push_back({x, y, a, LinkTarget::Shell, Vec{0.0, 0.0}});
+    links.push_back({x, y, a, LinkTarget::Shell});
     return;
   }
   if (wall_target(sx, sy)) {
-    wall_links.push_back({x, y, a, LinkTarget::DomainWall, solid_velocity[solid_id(sx, sy)]});
+    wall_links.push_back({x, y, a, LinkTarget::DomainWall});
     return;
   }
-  links.push_back({x, y, a, LinkTarget::Solid, solid_velocity[solid_id(sx, sy)]});  // across a side: bodies_across
+  links.push_back({x, y, a, LinkTarget::Solid});  // across a side too: bodies_across
 }
 
 void Geometry::set_zone(int x, int y, std::int32_t z) {
@@ -77,7 +77,6 @@ void Geometry::rebuild(const FluidParams& p) {
   changes.clear();
   whole = false;
   ++version;
-  link_velocity_version = version;
   dirty = false;
 }
 
@@ -140,17 +139,12 @@ void Geometry::rebuild_all(const FluidParams& p) {
 
 const std::vector<BoundaryLink>& Geometry::current_links(const FluidParams& p) {
   if (dirty) rebuild(p);
-  if (link_velocity_version != version) {
-    for (BoundaryLink& l : links)
-      if (l.target != LinkTarget::Shell) l.velocity = solid_velocity[solid_id(l.solid_x(), l.solid_y())];
-    link_velocity_version = version;
-  }
   return links;
 }
 
 const std::vector<BoundaryLink>& Geometry::current_wall_links(const FluidParams& p) {
   if (dirty) rebuild(p);
-  return wall_links;  // the halo's velocities are set once (boundary/halo.hpp)
+  return wall_links;
 }
 
 }  // namespace lbdem::lbm

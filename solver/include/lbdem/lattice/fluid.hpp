@@ -130,9 +130,11 @@ class Fluid {
   void set_periodic_bodies(std::array<bool, 2> axes);
   /// The current boundary links into solid nodes inside the domain (and their images across
   /// periodic sides) and across shells, the domain walls' not included (rebuilt if the geometry
-  /// changed), in row-major order of the fluid node, each with the velocity stored for its
-  /// solid node.
+  /// changed), in row-major order of the fluid node.
   const std::vector<BoundaryLink>& boundary_links();
+  /// The velocity stored for the solid node of link l (set_solid, set_solid_velocity; a domain
+  /// wall's side velocity; zero across a shell).
+  Vec link_velocity(const BoundaryLink& l) const;
   /// The links into the domain's bounce-back sides (LinkTarget::DomainWall), in the same order.
   /// The step bounces them back as the plain fluid does, outside the link exchange.
   const std::vector<BoundaryLink>& wall_links();

@@ -29,17 +29,19 @@ inline bool is_zou_he(BoundaryType t) {
 /// own (the outer one into the body, the inner one out of it).
 enum class LinkTarget : std::uint8_t { DomainWall, Solid, Shell };
 
-/// A link from fluid node (x, y) along e_direction into a solid node, tagged with its target
-/// and the velocity stored for that solid node: for a domain wall the velocity of its side (the
-/// halo rule, boundary/halo.hpp), for a solid node the one given to Fluid::set_solid.
+/// A link from fluid node (x, y) along e_direction into a solid node, tagged with its target.
+/// 16 bytes: the coupled step reads its body links several times per step (issue 11). The
+/// velocity stored for the solid node is Geometry::link_velocity: for a domain wall the velocity
+/// of its side (the halo rule, boundary/halo.hpp), for a solid node the one given to
+/// Fluid::set_solid.
 struct BoundaryLink {
   int x, y;
   int direction;  // α, pointing from the fluid node into the solid node
   LinkTarget target;
-  Vec velocity;
   int solid_x() const { return x + d2q9::ex[direction]; }
   int solid_y() const { return y + d2q9::ey[direction]; }
 };
+static_assert(sizeof(BoundaryLink) == 16);
 
 /// Geometry shared by both precisions: node flags and solid velocities on the halo-padded grid
 /// (index x + 1 + (nx + 2)(y + 1)), and what is derived from them by rebuild().
@@ -67,7 +69,6 @@ struct Geometry {
   std::vector<ZouHeNode> zou_he_nodes;
   std::size_t fluid_nodes = 0;
   std::uint64_t version = 0;  // incremented by every rebuild and every change of a solid velocity
-  std::uint64_t link_velocity_version = ~std::uint64_t(0);  // version the links' velocities are of
   std::uint64_t wall_version = 0;  // incremented whenever wall_links change
   /// Update only what the changed nodes touch (geometry_update.cpp); false: always the full
   /// rebuild, the plain reference path the update is tested against.
@@ -102,6 +103,11 @@ struct Geometry {
   void wrap_across(int& x, int& y) const {
     if (bodies_across[0]) x = x < 0 ? x + nx : (x >= nx ? x - nx : x);
     if (bodies_across[1]) y = y < 0 ? y + ny : (y >= ny ? y - ny : y);
+  }
+  /// The velocity stored for the solid node of link l (zero across a shell).
+  Vec link_velocity(const BoundaryLink& l) const {
+    if (l.target == LinkTarget::Shell) return Vec{0.0, 0.0};
+    return solid_velocity[solid_id(l.solid_x(), l.solid_y())];
   }
   /// Index of the node whose solid velocity a link into (sx, sy) carries.
   std::size_t solid_id(int sx, int sy) const {
@@ -150,7 +156,7 @@ struct Geometry {
   /// The same result from the recorded changes: the runs of the rows with a changed node, the
   /// links of the changed nodes and their neighbours, the rest copied (geometry_update.cpp).
   void update();
-  /// The body links (`links`), rebuilt if the flags changed, with the current solid velocities.
+  /// The body links (`links`), rebuilt if the flags changed.
   const std::vector<BoundaryLink>& current_links(const FluidParams& p);
   /// The domain walls' links, rebuilt if the flags changed.
   const std::vector<BoundaryLink>& current_wall_links(const FluidParams& p);
