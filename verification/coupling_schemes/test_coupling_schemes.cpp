@@ -14,6 +14,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,6 +25,7 @@
 #include "lbdem/core/error.hpp"
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
+#include "lbdem/sim/vtk_snapshots.hpp"
 #include "reference.hpp"
 #include "results.hpp"
 #include "schemes.hpp"
@@ -232,3 +237,73 @@ TEST(CouplingSchemes, SettlingDiscForceNoise) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------------------------------------
+// The fluid snapshot shows where the bodies are, for every scheme (a node's `body`: its owning
+// body or -1; psm's `solid_fraction`): with ladd_shell the discs' nodes stay fluid, so without
+// it ParaView would show no disc at all.
+namespace {
+std::vector<double> vti_array(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto at = text.find("Name=\"" + name + "\"");
+  if (at == std::string::npos) return {};
+  const auto begin = text.find('>', at) + 1;
+  std::istringstream values(text.substr(begin, text.find("</DataArray>", begin) - begin));
+  std::vector<double> out;
+  for (double v; values >> v;) out.push_back(v);
+  return out;
+}
+}  // namespace
+
+TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
+  for (const std::string& scheme : lbdem::verify::schemes_under_test()) {
+    const double r = 6.3;  // δx
+    json j = {{"schema_version", 1},
+              {"name", "snapshot"},
+              {"domain", {{"size", {48e-4, 40e-4}}}},
+              {"fluid", fluid(0.8, "trt", box("bounce_back"))},
+              {"solids",
+               {{"materials", {{"grain", material()}}},
+                {"particles", {{{"material", "grain"}, {"position", {24.2e-4, 20.3e-4}}, {"radius", r * 1e-4},
+                                {"velocity", {0.001, 0.0}}, {"fixed", true}}}},
+                {"substeps", 1}}},
+              {"coupling", {{"scheme", scheme}}},
+              {"stop", {{"steps", 10}}}};
+    const lbdem::Scene scene = lbdem::load_scene_json(j);
+    lbdem::Simulation sim(scene);
+    sim.step();
+    const std::string dir = (std::filesystem::temp_directory_path() / ("lbdem_snapshot_" + scheme)).string();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    lbdem::VtkWriter(dir, scene, true).write(sim, "t");
+    const std::string vti = dir + "/fluid_t00000001.vti";
+    const std::vector<double> body = vti_array(vti, "body");
+    const auto* f = sim.fluid();
+    ASSERT_EQ(body.size(), std::size_t(f->nx()) * std::size_t(f->ny())) << scheme;
+    long disc = 0, expected = 0, other = 0;
+    for (int y = 0; y < f->ny(); ++y)
+      for (int x = 0; x < f->nx(); ++x) {
+        const double b = body[std::size_t(x) + std::size_t(f->nx()) * std::size_t(y)];
+        disc += b == 0.0;
+        other += b != 0.0 && b != -1.0;
+        // The nodes the scheme gives the disc: solid (bounce-back) or in its zone (Ladd).
+        expected += scheme == "ladd_shell" ? f->zone(x, y) == 1 : f->is_solid(x, y);
+      }
+    EXPECT_EQ(other, 0) << scheme;
+    if (scheme == "psm") {
+      EXPECT_EQ(disc, 0) << "psm's disc owns no node";
+      double sum = 0.0;
+      for (const double e : vti_array(vti, "solid_fraction")) sum += e;
+      results().expect_against("snapshot: psm Σ solid_fraction written (Float32) against π r_h²", sum,
+                               std::numbers::pi * r * r, "snapshot_solid_fraction");
+    } else {
+      EXPECT_EQ(disc, expected) << scheme;
+      EXPECT_GT(disc, 100) << scheme;  // π r² ≈ 125 nodes
+      results().inform("snapshot: nodes shown as the disc (" + scheme + ")", double(disc));
+    }
+    std::filesystem::remove_all(dir);
+  }
+}

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "lbdem/core/archive.hpp"
+#include "lbdem/coupling/coupler.hpp"
 #include "lbdem/dem/dem_system.hpp"
 #include "lbdem/lattice/fluid.hpp"
 
@@ -37,8 +38,26 @@ void VtkWriter::write(const Simulation& sim, const std::string& tag) {
       velocity.values[2 * i] = float(u.velocity_to_si(ux[i]));
       velocity.values[2 * i + 1] = float(u.velocity_to_si(uy[i]));
     }
+    std::vector<io::LatticeField> fields{density, pressure, velocity};
+    if (const auto* c = sim.coupler()) {
+      // Where the bodies are: the owning body per node (-1: open fluid), so that ParaView
+      // shows the discs whether their nodes are solid (bounce-back) or keep their interior
+      // fluid (ladd_shell, whose fluid fields run through the discs); with psm the solid
+      // fraction ε of the partially saturated nodes as well.
+      io::LatticeField body{"body", 1, std::vector<float>(rho.size())};
+      for (int y = 0; y < f.ny(); ++y)
+        for (int x = 0; x < f.nx(); ++x)
+          body.values[std::size_t(x) + std::size_t(f.nx()) * std::size_t(y)] = float(c->node_owner(x, y));
+      fields.push_back(std::move(body));
+      const auto& partial = c->partial_saturation();
+      if (!partial.node.empty()) {
+        io::LatticeField eps{"solid_fraction", 1, std::vector<float>(rho.size(), 0.0f)};
+        for (std::size_t k = 0; k < partial.node.size(); ++k) eps.values[partial.node[k]] = float(partial.solid_fraction[k]);
+        fields.push_back(std::move(eps));
+      }
+    }
     const std::string file = std::string("fluid_") + name + ".vti";
-    io::write_vti(dir_ + "/" + file, f.nx(), f.ny(), u.dx(), {density, pressure, velocity});
+    io::write_vti(dir_ + "/" + file, f.nx(), f.ny(), u.dx(), fields);
     fluid_pvd_.add(sim.time(), file);
   }
   if (sim.has_dem() && scene_.output.write_particles) {

@@ -126,6 +126,9 @@ class Coupler {
   /// Sum the domain walls' momentum exchange every step (off by default: nothing in a run
   /// reads it). Call it after initialise() and before the steps.
   void track_boundary_force(bool on);
+  /// The body owning node (x, y) after the last map (a solid node's, or with Ladd's shell an
+  /// interior node's), or -1 (the open fluid; psm's discs own no node, see partial_saturation).
+  std::int32_t node_owner(int x, int y) const { return mapping_.owner(x, y); }
   std::int64_t covered_last_map() const { return mapping_.covered(); }
   std::int64_t uncovered_last_map() const { return mapping_.uncovered(); }
   std::int64_t uncovered_far_last_map() const { return mapping_.uncovered_far(); }
