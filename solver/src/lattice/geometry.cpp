@@ -133,6 +133,8 @@ void Geometry::rebuild_all(const FluidParams& p) {
   // at the paper's resolution, against 0.8 ms for the updates after it).
   old_links_.assign(links.size() + links.size() / 4 + 64, BoundaryLink{});
   old_links_.clear();
+  old_wall_links_.assign(wall_links.size() + 64, BoundaryLink{});
+  old_wall_links_.clear();
   old_runs_.assign(runs.size() + runs.size() / 4 + 64, FluidRun{});
   old_runs_.clear();
 }

@@ -71,31 +71,31 @@ void Geometry::update() {
 
   // Links: per row, the old links merged with those of the touched nodes derived again. Only a
   // node on the domain's edge has wall links: the walls' list is merged when one is touched.
-  merge_links(links, row_links, nodes_, false);
+  merge_links(links, row_links, old_links_, old_row_links_, nodes_, false);
   edge_nodes_.clear();
   for (const std::uint32_t n : nodes_) {
     const auto x = n % w, y = n / w;
     if (x == 0 || y == 0 || x + 1 == w || int(y) + 1 == ny) edge_nodes_.push_back(n);
   }
   if (!edge_nodes_.empty()) {
-    merge_links(wall_links, row_wall_links, edge_nodes_, true);
+    merge_links(wall_links, row_wall_links, old_wall_links_, old_row_wall_links_, edge_nodes_, true);
     ++wall_version;
   }
 }
 
-void Geometry::merge_links(std::vector<BoundaryLink>& list, std::vector<int>& row_index,
-                           const std::vector<std::uint32_t>& nodes, bool walls) {
+void Geometry::merge_links(std::vector<BoundaryLink>& list, std::vector<int>& row_index, std::vector<BoundaryLink>& old,
+                           std::vector<int>& old_index, const std::vector<std::uint32_t>& nodes, bool walls) {
   const auto w = std::uint32_t(nx);
   std::size_t k = 0;
-  rebuild_rows(list, row_index, old_links_, old_row_links_, ny, [&](int y, std::size_t j, std::size_t end) {
+  rebuild_rows(list, row_index, old, old_index, ny, [&](int y, std::size_t j, std::size_t end) {
     for (; k < nodes.size() && int(nodes[k] / w) == y; ++k) {
       const int x = int(nodes[k] % w);
-      for (; j < end && old_links_[j].x < x; ++j) list.push_back(old_links_[j]);
-      for (; j < end && old_links_[j].x == x; ++j) {
+      for (; j < end && old[j].x < x; ++j) list.push_back(old[j]);
+      for (; j < end && old[j].x == x; ++j) {
       }
       add_node_links(x, y, walls);
     }
-    list.insert(list.end(), old_links_.begin() + std::ptrdiff_t(j), old_links_.begin() + std::ptrdiff_t(end));
+    list.insert(list.end(), old.begin() + std::ptrdiff_t(j), old.begin() + std::ptrdiff_t(end));
   });
 }
 

@@ -166,13 +166,13 @@ struct Geometry {
   // update()'s scratch: the lists before the update, and the nodes it touches (edge_nodes_:
   // those on the domain's edge, the only ones with wall links).
   std::vector<FluidRun> old_runs_;
-  std::vector<BoundaryLink> old_links_;
-  std::vector<int> old_row_runs_, old_row_links_, rows_;
+  std::vector<BoundaryLink> old_links_, old_wall_links_;  // each list its own scratch
+  std::vector<int> old_row_runs_, old_row_links_, old_row_wall_links_, rows_;
   std::vector<std::uint32_t> nodes_, edge_nodes_;
   /// The links of (x, y) of one list: the domain walls' (walls) or the bodies'.
   void add_node_links(int x, int y, bool walls);
-  void merge_links(std::vector<BoundaryLink>& list, std::vector<int>& row_index,
-                   const std::vector<std::uint32_t>& nodes, bool walls);
+  void merge_links(std::vector<BoundaryLink>& list, std::vector<int>& row_index, std::vector<BoundaryLink>& old,
+                   std::vector<int>& old_index, const std::vector<std::uint32_t>& nodes, bool walls);
   void add_row_runs(int y);
 };
 
