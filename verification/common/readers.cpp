@@ -77,7 +77,7 @@ std::map<std::string, std::vector<double>> read_csv_named(const std::string& pat
   return named;
 }
 
-double sum_vtk_array(const std::string& path, const std::string& name) {
+std::vector<double> read_vtk_array(const std::string& path, const std::string& name) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("missing " + path);
   std::stringstream ss;
@@ -88,8 +88,14 @@ double sum_vtk_array(const std::string& path, const std::string& name) {
   const auto begin = text.find('>', at) + 1;
   const auto end = text.find("</DataArray>", begin);
   std::istringstream values(text.substr(begin, end - begin));
-  double v, sum = 0;
-  while (values >> v) sum += v;
+  std::vector<double> out;
+  for (double v; values >> v;) out.push_back(v);
+  return out;
+}
+
+double sum_vtk_array(const std::string& path, const std::string& name) {
+  double sum = 0;
+  for (const double v : read_vtk_array(path, name)) sum += v;
   return sum;
 }
 

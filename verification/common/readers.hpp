@@ -20,6 +20,9 @@ std::vector<std::vector<double>> read_csv_columns(const std::string& path);
 /// ensemble.csv of ci/ensemble.py); a cell that is not a number reads as NaN.
 std::map<std::string, std::vector<double>> read_csv_named(const std::string& path);
 
+/// The values of the DataArray `name` in an ASCII VTK XML file (throws when the file or the
+/// array is missing).
+std::vector<double> read_vtk_array(const std::string& path, const std::string& name);
 /// Sum of the values of the DataArray `name` in an ASCII VTK XML file.
 double sum_vtk_array(const std::string& path, const std::string& name);
 

@@ -15,9 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,6 +24,7 @@
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
 #include "lbdem/sim/vtk_snapshots.hpp"
+#include "readers.hpp"
 #include "reference.hpp"
 #include "results.hpp"
 #include "schemes.hpp"
@@ -242,21 +241,6 @@ TEST(CouplingSchemes, SettlingDiscForceNoise) {
 // The fluid snapshot shows where the bodies are, for every scheme (a node's `body`: its owning
 // body or -1; psm's `solid_fraction`): with ladd_shell the discs' nodes stay fluid, so without
 // it ParaView would show no disc at all.
-namespace {
-std::vector<double> vti_array(const std::string& path, const std::string& name) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const auto at = text.find("Name=\"" + name + "\"");
-  if (at == std::string::npos) return {};
-  const auto begin = text.find('>', at) + 1;
-  std::istringstream values(text.substr(begin, text.find("</DataArray>", begin) - begin));
-  std::vector<double> out;
-  for (double v; values >> v;) out.push_back(v);
-  return out;
-}
-}  // namespace
 
 TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
   for (const std::string& scheme : lbdem::verify::schemes_under_test()) {
@@ -280,7 +264,7 @@ TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
     std::filesystem::create_directories(dir);
     lbdem::VtkWriter(dir, scene, true).write(sim, "t");
     const std::string vti = dir + "/fluid_t00000001.vti";
-    const std::vector<double> body = vti_array(vti, "body");
+    const std::vector<double> body = lbdem::verify::read_vtk_array(vti, "body");
     const auto* f = sim.fluid();
     ASSERT_EQ(body.size(), std::size_t(f->nx()) * std::size_t(f->ny())) << scheme;
     long disc = 0, expected = 0, other = 0;
@@ -296,7 +280,7 @@ TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
     if (scheme == "psm") {
       EXPECT_EQ(disc, 0) << "psm's disc owns no node";
       double sum = 0.0;
-      for (const double e : vti_array(vti, "solid_fraction")) sum += e;
+      for (const double e : lbdem::verify::read_vtk_array(vti, "solid_fraction")) sum += e;
       results().expect_against("snapshot: psm Σ solid_fraction written (Float32) against π r_h²", sum,
                                std::numbers::pi * r * r, "snapshot_solid_fraction");
     } else {
