@@ -14,23 +14,58 @@ SolidFraction::SolidFraction(int nx, int ny) : nx_(nx), ny_(ny) {
   stamp_.assign(nodes, 0u);
 }
 
+namespace {
+/// Sorts distinct 32-bit keys ascending: least-significant-digit radix sort, four passes of one
+/// byte (O(n); std::sort of the ~150k touched nodes of 576 discs was 7 % of a psm step).
+void radix_sort(std::vector<std::uint32_t>& keys, std::vector<std::uint32_t>& scratch) {
+  scratch.resize(keys.size());
+  for (int shift = 0; shift < 32; shift += 8) {
+    std::size_t count[257] = {};
+    for (const std::uint32_t k : keys) ++count[((k >> shift) & 0xFFu) + 1];
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (const std::uint32_t k : keys) scratch[count[(k >> shift) & 0xFFu]++] = k;
+    keys.swap(scratch);
+  }
+}
+}  // namespace
+
 void SolidFraction::map(const Bodies& bodies, const lbm::Fluid& fluid, lbm::PartialSaturation& out) {
   if (++epoch_ == 0) {  // wrapped: clear the stamps once every 2³² maps
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     epoch_ = 1;
   }
   touched_.clear();
+  // First pass: the overlap of every cell [x − ½, x + ½] that can meet a disc, in parallel over
+  // the discs (each writes its own slice; Bodies::overlap is exact and pure).
+  boxes_.clear();
+  std::size_t cells = 0;
   for (int b = 0; b < bodies.size(); ++b) {
     const Bodies::Body& o = bodies[b];
     if (o.shape != Bodies::Shape::Disc) continue;
-    // Cells [x − ½, x + ½] that can meet the disc.
     const int x0 = std::max(0, int(std::ceil(o.cx - o.radius - 0.5)));
     const int x1 = std::min(nx_ - 1, int(std::floor(o.cx + o.radius + 0.5)));
     const int y0 = std::max(0, int(std::ceil(o.cy - o.radius - 0.5)));
     const int y1 = std::min(ny_ - 1, int(std::floor(o.cy + o.radius + 0.5)));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const double e = bodies.overlap(b, x, y);
+    if (x0 > x1 || y0 > y1) continue;
+    boxes_.push_back({b, x0, x1, y0, y1, cells});
+    cells += std::size_t(x1 - x0 + 1) * std::size_t(y1 - y0 + 1);
+  }
+  overlap_.resize(cells);
+  const auto n_boxes = static_cast<std::ptrdiff_t>(boxes_.size());
+#pragma omp parallel for schedule(dynamic, 4) if (cells > 16384)
+  for (std::ptrdiff_t i = 0; i < n_boxes; ++i) {
+    const Box& q = boxes_[std::size_t(i)];
+    std::size_t k = q.first;
+    for (int y = q.y0; y <= q.y1; ++y)
+      for (int x = q.x0; x <= q.x1; ++x) overlap_[k++] = bodies.overlap(q.body, x, y);
+  }
+  // Second pass, serial, in the plain loop's order (discs, then rows, then columns).
+  for (const Box& q : boxes_) {
+    const int b = q.body;
+    std::size_t k = q.first;
+    for (int y = q.y0; y <= q.y1; ++y)
+      for (int x = q.x0; x <= q.x1; ++x) {
+        const double e = overlap_[k++];
         if (!(e > 0.0) || fluid.is_solid(x, y)) continue;
         const std::size_t n = std::size_t(x) + std::size_t(nx_) * std::size_t(y);
         if (stamp_[n] != epoch_) {
@@ -44,7 +79,7 @@ void SolidFraction::map(const Bodies& bodies, const lbm::Fluid& fluid, lbm::Part
         }
       }
   }
-  std::sort(touched_.begin(), touched_.end());
+  radix_sort(touched_, sort_scratch_);  // distinct nodes (stamped), ascending as std::sort
   out.node = touched_;
   out.solid_fraction.resize(touched_.size());
   out.velocity.resize(touched_.size());

@@ -37,8 +37,16 @@ class SolidFraction {
   std::vector<std::int32_t> owner_;  // per node: its body (valid where stamp_ == epoch_)
   std::vector<std::uint32_t> stamp_;
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint32_t> touched_;
+  std::vector<std::uint32_t> touched_, sort_scratch_;
   std::vector<std::int32_t> owners_;
+  // map()'s first pass: each disc's box of cells and, per cell, its overlap (computed in
+  // parallel over the discs; the second pass takes them in the plain loop's order).
+  struct Box {
+    int body, x0, x1, y0, y1;
+    std::size_t first;  // index of the box's first cell in overlap_
+  };
+  std::vector<Box> boxes_;
+  std::vector<double> overlap_;
 };
 
 }  // namespace lbdem::coupling
