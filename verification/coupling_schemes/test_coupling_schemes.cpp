@@ -11,10 +11,12 @@
 //     window of the fall) against the non-shell scheme on the same scene.
 // LBDEM_COUPLING_SCHEME=<name> (ci/verify.sh --coupling NAME) runs 1–3 for that scheme only.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -290,4 +292,47 @@ TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
     }
     std::filesystem::remove_all(dir);
   }
+}
+
+// ------------------------------------------------------------------------------------------
+// psm's solid fraction computes the overlaps in parallel over the discs (more than 16384 cells)
+// and takes them in the serial order: the partially saturated list and the loads must be the
+// same bit for bit on 1 and 2 threads.
+TEST(CouplingSchemes, PsmSolidFractionIsTheSameOnOneAndTwoThreads) {
+  json particles = json::array();
+  for (int i = 0; i < 8; ++i)
+    for (int k = 0; k < 8; ++k)
+      particles.push_back({{"material", "grain"},
+                           {"position", {(12.3 + 22.0 * i) * 1e-4, (12.7 + 22.0 * k) * 1e-4}},
+                           {"radius", 9.1e-4},
+                           {"velocity", {0.001 * std::sin(i + 2.0 * k), 0.001 * std::cos(3.0 * i - k)}},
+                           {"angular_velocity", 2.0 * std::sin(1.0 * i * k)}});
+  json j = {{"schema_version", 1},
+            {"name", "psm_threads"},
+            {"domain", {{"size", {180e-4, 180e-4}}}},
+            {"fluid", fluid(0.8, "trt", box("bounce_back"))},
+            {"solids", {{"materials", {{"grain", material()}}}, {"particles", particles}, {"substeps", 1}}},
+            {"coupling", {{"scheme", "psm"}}},
+            {"stop", {{"steps", 10}}}};
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    auto sim = std::make_unique<lbdem::Simulation>(lbdem::load_scene_json(j));
+    for (int s = 0; s < 5; ++s) sim->step();
+    return sim;
+  };
+  const int before = omp_get_max_threads();
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(before);
+  const auto &pa = one->coupler()->partial_saturation(), &pb = two->coupler()->partial_saturation();
+  ASSERT_GT(pa.node.size(), 16384u / 4);  // the discs' boxes hold > 16384 cells: the parallel pass ran
+  EXPECT_EQ(pa.node, pb.node);
+  EXPECT_EQ(pa.solid_fraction, pb.solid_fraction);
+  EXPECT_EQ(one->coupler()->partial_owners(), two->coupler()->partial_owners());
+  long differing = 0;
+  for (std::size_t b = 0; b < one->coupler()->link_loads().size(); ++b) {
+    const auto &la = one->coupler()->link_loads()[b], &lb = two->coupler()->link_loads()[b];
+    differing += la.fx != lb.fx || la.fy != lb.fy || la.torque != lb.torque;
+  }
+  EXPECT_EQ(differing, 0);
+  results().inform("psm: loads differing between 1 and 2 threads after 5 steps (64 discs)", double(differing));
 }
