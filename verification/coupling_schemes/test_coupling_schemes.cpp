@@ -324,7 +324,10 @@ TEST(CouplingSchemes, PsmSolidFractionIsTheSameOnOneAndTwoThreads) {
   const auto one = run(1), two = run(2);
   omp_set_num_threads(before);
   const auto &pa = one->coupler()->partial_saturation(), &pb = two->coupler()->partial_saturation();
-  ASSERT_GT(pa.node.size(), 16384u / 4);  // the discs' boxes hold > 16384 cells: the parallel pass ran
+  // 64 discs of r_h = 9.1 δx: their boxes hold about 64 × 19² ≈ 23,000 cells, above the 16,384
+  // from which the overlap pass runs in parallel. What the test can see of that is the number
+  // of partially saturated nodes (≈ 64 π r_h² ≈ 16,600): the discs were all mapped.
+  ASSERT_GT(pa.node.size(), 64u * 250u);
   EXPECT_EQ(pa.node, pb.node);
   EXPECT_EQ(pa.solid_fraction, pb.solid_fraction);
   EXPECT_EQ(one->coupler()->partial_owners(), two->coupler()->partial_owners());

@@ -214,7 +214,7 @@ class BounceBack {
 
  private:
   static void general(Populations<T>& p, const Geometry& geo, const BoundaryLink& l) {
-    bounce_back_link(p, l, geo.solid_velocity[geo.solid_id(l.solid_x(), l.solid_y())]);
+    bounce_back_link(p, l, geo.link_velocity(l));
   }
 
   /// The plain rule on the wall links and, with `bodies`, on the bodies' links too: the
@@ -248,7 +248,7 @@ class BounceBack {
     auto add = [&](const std::vector<BoundaryLink>& list, const std::vector<int>& rows, int y) {
       for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k) {
         const BoundaryLink& l = list[std::size_t(k)];
-        const Vec& u = geo.solid_velocity[geo.solid_id(l.solid_x(), l.solid_y())];
+        const Vec u = geo.link_velocity(l);
         if (d2q9::ex[l.direction] * u[0] + d2q9::ey[l.direction] * u[1] != 0.0)
           moving_.push_back(l);
         else
