@@ -23,12 +23,11 @@
 
 namespace lbdem {
 namespace {
-/// The most DEM sub-steps per LBM step a scene may give or need (the loader's range of
-/// solids.substeps): a derived count above it is kept at the bound, marked, and refused by
-/// check_stability; converting it to int unchecked overflowed (fuzz finding, session 7: dx =
-/// 8 m made the LBM step 1e7 s against a contact of milliseconds, 1e12 sub-steps; a ladd_shell
-/// disc barely denser than the fluid, whose contacts last almost no time, gets there too).
-constexpr int kMaxSubsteps = 100000;
+/// A derived sub-step count above kMaxSubsteps (scene.hpp) is kept at the bound, marked, and
+/// refused by check_stability; converting it to int unchecked overflowed (fuzz finding, session
+/// 7: dx = 8 m made the LBM step 1e7 s against a contact of milliseconds, 1e12 sub-steps; a
+/// ladd_shell disc barely denser than the fluid, whose contacts last almost no time, gets there
+/// too).
 int substeps_of(double wanted, DerivedParameters& d) {
   if (!(wanted <= kMaxSubsteps)) {  // NaN too
     d.substeps_needed = wanted;

@@ -138,7 +138,7 @@ const FieldTable<SolidsScene>& solids() {
       {field<&SolidsScene::gravity>("gravity", P::Default, kAny, "m/s²", "", "gravity on the discs"),
        field<&SolidsScene::dt>("dt", P::Optional, Range::at_least(1e-12), "s", kStepReason,
                                "DEM step; required without a fluid"),
-       field<&SolidsScene::substeps>("substeps", P::Optional, Range::closed(1, 100000), "", "",
+       field<&SolidsScene::substeps>("substeps", P::Optional, Range::closed(1, kMaxSubsteps), "", "",
                                      "DEM steps per LBM step (coupled); without `dt` and `substeps` lbdem "
                                      "resolves the contact duration with >= 50 steps"),
        field<&SolidsScene::neighbour_skin>("neighbour_skin", P::Default, kNonNegative, "m", "",

@@ -128,6 +128,10 @@ struct Wall {
   bool fluid_boundary = true;  // moving walls are bodies for the fluid too (SPEC.md §1.4)
 };
 
+/// The most DEM sub-steps per LBM step a scene may give (the loader's range of solids.substeps)
+/// or need (scene/derived.cpp refuses a derived count above it).
+inline constexpr int kMaxSubsteps = 100000;
+
 struct SolidsScene {
   std::map<std::string, Material> materials;
   std::vector<Particle> particles;    // explicit list
@@ -137,7 +141,7 @@ struct SolidsScene {
   // DEM step: exactly one of dt [s] or substeps per LBM step (coupled scenes); DEM-only
   // scenes need dt.
   std::optional<double> dt;
-  std::optional<int> substeps;
+  std::optional<int> substeps;  // 1 … kMaxSubsteps
   double neighbour_skin = 0.0;  // [m] Verlet skin; 0 = 0.1 × smallest radius
   /// Numerical failure when an overlap exceeds ratio × the smaller radius; absent = from the
   /// expected-overlap estimate, at least 0.2 (scene/overlaps.hpp).
