@@ -143,8 +143,8 @@ class BounceBack {
     // The fluid nodes of a row's links are scattered (a body's surface): the hardware
     // prefetchers do not see them, and the kernel reaches most of their lines only after the
     // links. Fetch the lines of the links kPrefetchRows rows ahead while this row is updated.
-    if (y + kPrefetchRows < geo.ny) prefetch_row(p, geo, y + kPrefetchRows);
     const bool local = !ex.reference_density;
+    if (y + kPrefetchRows < geo.ny) prefetch_row(p, geo, y + kPrefetchRows, local);
     std::size_t last = ~std::size_t(0);
     T drho = T(0);
     for (int k = geo.row_links[std::size_t(y)]; k < geo.row_links[std::size_t(y) + 1]; ++k) {
@@ -193,20 +193,27 @@ class BounceBack {
   }
 
   static constexpr int kPrefetchRows = 2;
-  static void prefetch_row(const Populations<T>& p, const Geometry& geo, int y) {
+  /// The lines the links of row y read and write: f̃_α at the fluid node, all nine directions
+  /// there when eq. (16) takes the node's own density (`local`), and the solid slot.
+  /// Forced inline: out of line, a function whose body is prefetches only is taken by GCC's IPA
+  /// pure-const analysis for one without effects, and its calls are deleted (GCC 12 compiled this
+  /// one to a bare `ret`, so until then the prefetches never ran).
+  [[gnu::always_inline]] static void prefetch_row(const Populations<T>& p, const Geometry& geo, int y, bool local) {
 #if defined(__GNUC__)
     std::size_t last = ~std::size_t(0);
     for (int k = geo.row_links[std::size_t(y)]; k < geo.row_links[std::size_t(y) + 1]; ++k) {
       const BoundaryLink& l = geo.links[std::size_t(k)];
       const std::size_t fluid = p.index(l.x, l.y);
-      if (fluid / Populations<T>::kAlign != last) {  // one prefetch per line of nodes
+      if (!local) {
+        __builtin_prefetch(p.dir(l.direction) + fluid);
+      } else if (fluid / Populations<T>::kAlign != last) {  // one prefetch per line of nodes
         last = fluid / Populations<T>::kAlign;
         for (int i = 0; i < d2q9::Q; ++i) __builtin_prefetch(p.dir(i) + fluid);
       }
       __builtin_prefetch(p.dir(d2q9::opposite[l.direction]) + p.index(l.solid_x(), l.solid_y()), 1);
     }
 #else
-    (void)p, (void)geo, (void)y;
+    (void)p, (void)geo, (void)y, (void)local;
 #endif
   }
 

@@ -40,7 +40,7 @@ struct CollisionMoments {
 
 /// V: the lane type, T itself for one node or simd::Vec<T> for a line of nodes.
 template <class V>
-inline NodeMoments<V> node_moments(const V (&g)[d2q9::Q], V half_fx, V half_fy) {
+[[gnu::always_inline]] inline NodeMoments<V> node_moments(const V (&g)[d2q9::Q], V half_fx, V half_fy) {
   // eqs. (6)–(7) in deviation form: ρ = 1 + Σ g (Σ w = 1), Σ f e = Σ g e (Σ w e = 0).
   const V drho = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
   const V jx = (g[1] + g[2] + g[8]) - (g[4] + g[5] + g[6]);
@@ -86,7 +86,7 @@ struct PairSource {
   /// Weight class of direction i: 0 rest, 1 axis (odd i), 2 diagonal (even i).
   static constexpr int weight_class(int i) { return i == 0 ? 0 : (i % 2 == 1 ? 1 : 2); }
   template <class V>
-  inline ClassFactors<V> factors(int k, const NodeMoments<V>& m, V u_dot_f_node) const {
+  [[gnu::always_inline]] inline ClassFactors<V> factors(int k, const NodeMoments<V>& m, V u_dot_f_node) const {
     const V A = V(omega_w[k]) * m.rho;
     return {A, V(omega_w[k]) * m.drho - V(u_dot_f[k]) * u_dot_f_node, V(3) * A};
   }
@@ -103,7 +103,9 @@ struct EvenPart {
   ClassFactors<V> c[3];
   const PairSource<T>& source;
 
-  EvenPart(const V (&g)[d2q9::Q], const PairSource<T>& s, T half_fx, T half_fy, T fx, T fy)
+  // Forced inline like the operators' collide (stream_collide.hpp): GCC kept this constructor
+  // out of line in the kernel's partial lines (8 % of the sand scene's coupled-step samples).
+  [[gnu::always_inline]] EvenPart(const V (&g)[d2q9::Q], const PairSource<T>& s, T half_fx, T half_fy, T fx, T fy)
       : m(node_moments(g, V(half_fx), V(half_fy))), source(s) {
     const V u_dot_f = m.ux * fx + m.uy * fy;
     uu15 = V(1.5) * (m.ux * m.ux + m.uy * m.uy);

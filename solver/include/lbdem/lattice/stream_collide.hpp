@@ -317,14 +317,16 @@ StepHealth stream_collide_fast(
       int pending = -1;
       unsigned mask = 0;
       std::ptrdiff_t pending_prefetch = 0;
-      auto flush = [&] {
+      // Forced inline (GCC's attribute form for a lambda): out of line, this lambda was a call per
+      // partial line, 10–16 % of the sand scene's coupled-step samples.
+      auto flush = [&]() __attribute__((always_inline)) {
         if (pending >= 0)
           detail::update_partial_line(row, pending, mask, pending_prefetch, row_key + pending, op, rounding,
                                       lines);
         pending = -1;
         mask = 0;
       };
-      auto partial = [&](int x0, int x1) {  // the nodes x0 .. x1 − 1 of one line
+      auto partial = [&](int x0, int x1) __attribute__((always_inline)) {  // nodes x0 .. x1 − 1 of a line
         const int line = x0 / kLine * kLine;
         if (line != pending) {
           flush();
