@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include <omp.h>
+
 #include "lbdem/core/error.hpp"
 #include "lbdem/coupling/schemes.hpp"
 #include "lbdem/lattice/d2q9.hpp"
@@ -88,13 +90,18 @@ void Coupler::remove_bodies(const std::vector<std::uint8_t>& removed, const Body
   start(dem);  // the survivors' interior fluid (Ladd) keeps its state
 }
 
-int Coupler::owner_of(const lbm::BoundaryLink& l) const {
+std::array<int, 2> Coupler::solid_node(const lbm::BoundaryLink& l) const {
   // A link across a periodic side points at the halo; its solid node is the image inside.
   int x = l.solid_x(), y = l.solid_y();
   if (x < 0) x += fluid_.nx();
   if (x >= fluid_.nx()) x -= fluid_.nx();
   if (y < 0) y += fluid_.ny();
   if (y >= fluid_.ny()) y -= fluid_.ny();
+  return {x, y};
+}
+
+int Coupler::owner_of(const lbm::BoundaryLink& l) const {
+  const auto [x, y] = solid_node(l);
   return mapping_.owner(x, y);
 }
 
@@ -142,8 +149,15 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   exchange_.velocity.resize(links.size());
   link_owner_.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
+  // The owner map is read 32 links ahead (a thread's links are one contiguous block): without
+  // it the read of the owner missed the cache, 61 % of this loop's samples (sand scene).
+  constexpr std::ptrdiff_t kAhead = 32;
 #pragma omp parallel for schedule(static) if (n > 16384)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (k + kAhead < n) {
+      const auto [x, y] = solid_node(links[std::size_t(k + kAhead)]);
+      mapping_.prefetch_owner(x, y);
+    }
     const lbm::BoundaryLink& l = links[std::size_t(k)];
     const std::int32_t b = link_owner(l);
     link_owner_[std::size_t(k)] = b;
@@ -180,28 +194,50 @@ void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
 template <class S>
 void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   // collect_serial's adds in its order, bit for bit, with the owners map() found (no lookup
-  // per link) and each run of consecutive links of one body summed in registers (a body's
-  // links come in runs: those of one fluid node, of one side of a disc in a row), stored once.
+  // per link). The per-link terms (the scheme's δF and its torque about R) and the lacking-link
+  // counts (integers: order-free) are computed in parallel; the serial pass only adds the terms
+  // in link order, each run of consecutive links of one body summed in registers (a body's links
+  // come in runs: those of one fluid node, of one side of a disc in a row) and stored once.
   // (Measured: splitting the bodies between two threads, each scanning the whole list for its
   // own, was no faster; the skip of the other thread's bodies mispredicts, sand scene.)
+  const auto n = static_cast<std::ptrdiff_t>(links.size());
+  link_terms_.resize(links.size());
+  const bool parallel = n > 16384;
+  lacking_parts_.resize(std::size_t(parallel ? omp_get_max_threads() : 1));
+#pragma omp parallel if (parallel)
+  {
+    LackingLinks& mine = lacking_parts_[std::size_t(omp_get_thread_num())];
+    mine.reset(bodies_);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const std::int32_t b = link_owner_[std::size_t(k)];
+      if (b == kNoBody) continue;
+      const lbm::BoundaryLink& l = links[std::size_t(k)];
+      const Vec f = S::link_force(l.direction, exchange_.velocity[std::size_t(k)], exchange_.f_out[std::size_t(k)],
+                                  exchange_.f_back[std::size_t(k)]);
+      // Integer link counts (lacking_links.hpp). A shell's inner and outer links cancel in
+      // pairs; where two discs' interiors touch, each lacks the outer links there.
+      mine.add(bodies_, b, l);
+      link_terms_[std::size_t(k)] = bodies_.term(b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
+                                                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+    }
+  }
+  for (const LackingLinks& part : lacking_parts_) lacking_.merge(part);
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
   Load sum{};
   std::int32_t run = kNoBody;  // the body whose load `sum` holds
   for (std::size_t k = 0; k < links.size(); ++k) {
     const std::int32_t b = link_owner_[k];
     if (b == kNoBody) continue;
-    const lbm::BoundaryLink& l = links[k];
-    const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
-    // Integer link counts (lacking_links.hpp): order-free. A shell's inner and outer links
-    // cancel in pairs; where two discs' interiors touch, each lacks the outer links there.
-    lacking_.add(bodies_, b, l);
     if (b != run) {
       if (run >= 0) link_loads_[std::size_t(run)] = sum;
       run = b;
       sum = link_loads_[std::size_t(b)];
     }
-    bodies_.add(sum, b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+    const Load& t = link_terms_[k];
+    sum.fx += t.fx;
+    sum.fy += t.fy;
+    sum.torque += t.torque;
   }
   if (run >= 0) link_loads_[std::size_t(run)] = sum;
 }

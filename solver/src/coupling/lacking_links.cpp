@@ -38,6 +38,16 @@ void LackingLinks::add(const Bodies& bodies, int b, const lbm::BoundaryLink& l) 
   s.py[std::size_t(a)] += 2 * dy + lbm::d2q9::ey[a];
 }
 
+void LackingLinks::merge(const LackingLinks& other) {
+  for (std::size_t b = 0; b < sums_.size() && b < other.sums_.size(); ++b) {
+    const Sums& o = other.sums_[b];
+    if (!o.anchored) continue;
+    Sums& s = sums_[b];
+    s.ax = o.ax, s.ay = o.ay, s.anchored = true;  // the same anchor, floor(R), in every part
+    for (std::size_t a = 0; a < s.n.size(); ++a) s.n[a] += o.n[a], s.px[a] += o.px[a], s.py[a] += o.py[a];
+  }
+}
+
 Load LackingLinks::load(const Bodies& bodies, int b, LackingModel model) const {
   const Bodies::Body& o = bodies[b];
   if (o.shape != Bodies::Shape::Disc || std::size_t(b) >= sums_.size()) return {};

@@ -120,11 +120,15 @@ class Bodies {
 
   /// Adds the force (fx, fy), acting at (px, py), and its torque about R to `load`.
   void add(Load& load, int b, double fx, double fy, double px, double py) const {
-    const Body& o = bodies_[std::size_t(b)];
-    load.fx += fx;
-    load.fy += fy;
-    const Vec d = offset(o, px, py);                  // the torque arm x_w − R, minimum image
-    load.torque += std::fma(d[0], fy, -(d[1] * fx));  // fused as velocity()
+    const Load t = term(b, fx, fy, px, py);
+    load.fx += t.fx;
+    load.fy += t.fy;
+    load.torque += t.torque;
+  }
+  /// What add() adds: (fx, fy) and their torque about disc b's centre.
+  Load term(int b, double fx, double fy, double px, double py) const {
+    const Vec d = offset(bodies_[std::size_t(b)], px, py);  // the torque arm x_w − R, minimum image
+    return {fx, fy, std::fma(d[0], fy, -(d[1] * fx))};      // fused as velocity()
   }
 
  private:

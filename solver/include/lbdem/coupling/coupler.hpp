@@ -39,6 +39,7 @@
 // per node, and collect sums the scheme's node_force per owning disc in node order (after the
 // wall links), with the torque about R at the node. The background load is the buoyancy alone
 // (the pressure-gradient part is in node_force).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -150,6 +151,7 @@ class Coupler {
   template <class S>
   void collect_walls();                            // boundary_force_ from wall_exchange_
   int owner_of(const lbm::BoundaryLink& l) const;  // the body owning a Solid link's node
+  std::array<int, 2> solid_node(const lbm::BoundaryLink& l) const;  // its node, periodic image inside
   /// Per link of the current list: its body or kNoBody. map() derives it in its parallel loop,
   /// load() for the restored list (derive_link_owners), both through link_owner.
   static constexpr std::int32_t kNoBody = -1;
@@ -174,6 +176,8 @@ class Coupler {
   SolidFraction solid_fraction_;
   lbm::PartialSaturation partial_;
   LackingLinks lacking_;                             // per-disc link sums of the last collect
+  std::vector<LackingLinks> lacking_parts_;          // collect_by_owner's per-thread counts
+  std::vector<Load> link_terms_;                     // collect_by_owner's per-link δF and torque
   LackingModel lacking_model_ = LackingModel::Rest;  // the scheme's (lacking_links.hpp)
   std::vector<Load> link_loads_, impulse_loads_, background_loads_, last_loads_, buoyancy_loads_;
   Vec boundary_force_{0.0, 0.0};

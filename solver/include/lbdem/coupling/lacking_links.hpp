@@ -45,6 +45,9 @@ class LackingLinks {
   void reset(const Bodies& bodies);
   /// Counts link `l` (a Solid link) of disc b.
   void add(const Bodies& bodies, int b, const lbm::BoundaryLink& l);
+  /// Adds the counts of `other` (reset for the same bodies): the sums are integers, so counting
+  /// the links in parts and merging them gives the sums of one pass, whatever the split.
+  void merge(const LackingLinks& other);
   /// The load on disc b's lacking links in `model` (lattice units; zero for a wall).
   Load load(const Bodies& bodies, int b, LackingModel model = LackingModel::Rest) const;
 

@@ -64,6 +64,16 @@ class Mapping {
 
   /// The body owning node (x, y) inside the lattice, or kNone.
   std::int32_t owner(int x, int y) const { return owner_[index(x, y)]; }
+  /// Fetches owner(x, y)'s line ahead of its read (the per-link loops read the owners in link
+  /// order: scattered within three rows, which the hardware prefetchers do not follow). Forced
+  /// inline: a prefetch-only function out of line can be deleted (boundary/bounce_back.hpp).
+  [[gnu::always_inline]] void prefetch_owner(int x, int y) const {
+#if defined(__GNUC__)
+    __builtin_prefetch(owner_.data() + index(x, y));
+#else
+    (void)x, (void)y;
+#endif
+  }
   std::int64_t covered() const { return covered_; }
   std::int64_t uncovered() const { return uncovered_; }
   /// Of uncovered(): the far uncovers of the last map (refilled from their neighbours).
