@@ -7,12 +7,18 @@
 // lattice without particles, run in the same benchmark), and coupling_overhead_ratio =
 // (mapping + forces) / fluid_only, the target of ≤ 0.1, and fluid_over_fluid_only, the target
 // of ≤ 1 (ci/perf_page.py renders them). BM_CoupledStepScheme: the same packing with ladd_shell
-// and psm. BM_CoupledScene: the same counters for shipped scenes.
+// and psm. BM_CoupledScene: the same counters for shipped scenes. BM_SceneThreads: each shipped
+// scene on 1 against 2 threads (issue 11 target 3).
 #include <benchmark/benchmark.h>
 
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "lbdem/scene/scene.hpp"
 #include "lbdem/sim/simulation.hpp"
@@ -123,11 +129,12 @@ void BM_CoupledStepScheme(benchmark::State& state) {
 // the first step under the scene's pressure gradient, the grains almost at rest (a lower bound
 // of the mapping's cost during the loading, where the grains creep; the moving packing above
 // is the upper one).
-const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production"};
+const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production", "poiseuille"};
 
-void BM_CoupledScene(benchmark::State& state) {
-  const std::string path = std::string(LBDEM_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
-  state.SetLabel(kScenes[state.range(0)]);
+/// Shipped scene `name` as BM_CoupledScene runs it: resolved, its loading programme dropped,
+/// bonded from the start.
+json shipped_scene(const std::string& name) {
+  const std::string path = std::string(LBDEM_SOURCE_DIR) + "/scenes/" + name + ".json";
   json coupled = lbdem::resolved_scene_json(lbdem::load_scene_file(path));
   coupled.erase("loading");
   if (coupled.contains("bonds")) {  // bonded from the start
@@ -135,11 +142,51 @@ void BM_CoupledScene(benchmark::State& state) {
     coupled["bonds"].erase("after_stage");
   }
   coupled["stop"] = {{"steps", 1}};
+  return coupled;
+}
+
+void BM_CoupledScene(benchmark::State& state) {
+  state.SetLabel(kScenes[state.range(0)]);
+  const json coupled = shipped_scene(kScenes[state.range(0)]);
   lbdem::Simulation sim(lbdem::load_scene_json(coupled));
   json j = coupled;
   for (const char* key : {"solids", "coupling", "bonds"}) j.erase(key);
   lbdem::Simulation fluid_only(lbdem::load_scene_json(j));
   run_pair(state, sim, fluid_only);
+}
+
+// Issue 11 target 3, threads never slow a scene down: every shipped scene (as BM_CoupledScene
+// runs it; poiseuille as it is) stepped on 1 and on 2 threads, alternating step by step on two
+// copies of it (the states stay equal: no result depends on the thread count), so that both see
+// the same load. Counters: ms per step on each, and two_over_one = the 1-thread time over the
+// 2-thread time (the target is ≥ 0.95).
+void BM_SceneThreads(benchmark::State& state) {
+  state.SetLabel(kScenes[state.range(0)]);
+  const json j = shipped_scene(kScenes[state.range(0)]);
+  lbdem::Simulation one(lbdem::load_scene_json(j)), two(lbdem::load_scene_json(j));
+  const int max_threads = omp_get_max_threads();
+  using clock = std::chrono::steady_clock;
+  auto timed_step = [](lbdem::Simulation& sim, int threads) {
+    omp_set_num_threads(threads);
+    const auto t0 = clock::now();
+    sim.step();
+    return std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  for (int k = 0; k < 3; ++k) timed_step(one, 1), timed_step(two, 2);  // warm-up (first maps)
+  std::vector<double> t1, t2;
+  for (auto _ : state) {
+    t1.push_back(timed_step(one, 1));
+    t2.push_back(timed_step(two, 2));
+  }
+  omp_set_num_threads(max_threads);
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double m1 = median(t1), m2 = median(t2);
+  state.counters["ms_1thread"] = 1e3 * m1;
+  state.counters["ms_2threads"] = 1e3 * m2;
+  state.counters["two_over_one"] = m2 > 0 ? m1 / m2 : 0.0;
 }
 
 }  // namespace
@@ -150,5 +197,6 @@ BENCHMARK(BM_CoupledStepScheme)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_CoupledScene)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SceneThreads)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
