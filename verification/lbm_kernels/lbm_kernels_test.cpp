@@ -11,12 +11,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/lattice/engine.hpp"
 #include "lbdem/lattice/fluid.hpp"
 #include "lbdem/scene/derived.hpp"
 #include "reference.hpp"
@@ -220,13 +222,14 @@ TEST(LbmKernels, MrtWithTrtOrBgkRatesIsThatOperator) {
 
 TEST(LbmKernels, ThreadCountDoesNotChangeTheResult) {
   Results& res = Results::of("lbm_kernels");
-  // Large enough to run the kernel in parallel (≥ 65536 fluid nodes, lattice/engine.hpp).
+  // Large enough to run the kernel in parallel (lattice/engine.hpp's thresholds, asserted).
   for (Precision precision : {Precision::Double, Precision::Float}) {
-  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, precision, FluidParams::Stores::Auto, 384, 192);
+  const FluidParams p = make(Scenario::Cavity, CollisionOperator::TRT, precision, FluidParams::Stores::Auto, 768, 384);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     Fluid f(p);
     add_obstacle(f);
+    EXPECT_GE(f.fluid_node_count(), std::max(lbdem::lbm::kParallelNodes, lbdem::lbm::kParallelNodesFloatArithmetic));
     for (int s = 0; s < 50; ++s) f.step();
     return f;
   };

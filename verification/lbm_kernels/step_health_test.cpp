@@ -10,12 +10,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/lattice/engine.hpp"
 #include "lbdem/lattice/fluid.hpp"
 #include "results.hpp"
 
@@ -96,11 +98,12 @@ TEST(StepHealth, ThreadCountDoesNotChangeTheReduction) {
   Results& res = Results::of("lbm_kernels");
   int differing = 0;
   for (int variant : {0, 1}) {
-    // Large enough to run the kernel in parallel (≥ 65536 fluid nodes, lattice/engine.hpp).
-    const FluidParams p = cavity(CollisionOperator::TRT, variant, 384, 192);
+    // Large enough to run the kernel in parallel (lattice/engine.hpp's thresholds, asserted).
+    const FluidParams p = cavity(CollisionOperator::TRT, variant, 768, 384);
     Fluid one(p), two(p);
     add_obstacle(one);
     add_obstacle(two);
+    EXPECT_GE(one.fluid_node_count(), std::max(lbdem::lbm::kParallelNodes, lbdem::lbm::kParallelNodesFloatArithmetic));
     for (int s = 0; s < 10; ++s) {
       omp_set_num_threads(1);
       one.step();

@@ -29,8 +29,14 @@ namespace lbdem::lbm {
 inline constexpr std::size_t kStreamingStoreBytes = std::size_t(48) << 20;
 
 /// Below this many fluid nodes a step runs on one thread: an OpenMP fork-join (a few µs, much
-/// more when the cores are shared) costs more than updating the nodes.
-inline constexpr std::size_t kParallelNodes = 65536;
+/// more when the cores are shared) costs more than updating the nodes. Issue 11's thread floor
+/// (2 threads ≥ 0.95 × 1 thread), bench_lbm_kernel and bench_coupling BM_SceneThreads, 2 cores,
+/// OMP_WAIT_POLICY=passive (git 562bbce): at 256² = 65,536 nodes 2 threads ran at 0.80–1.25 of
+/// one (double) and 0.60–0.91 (float arithmetic); dkt_paper's 160,000 nodes gained 1.46×, the
+/// 1024² lattice 1.4–1.8×. A node in float arithmetic costs about half a double one, so the
+/// break-even lattice is about twice as large.
+inline constexpr std::size_t kParallelNodes = 131072;
+inline constexpr std::size_t kParallelNodesFloatArithmetic = 262144;
 
 /// Density and Guo velocity of a node, in double whatever the storage precision.
 struct Macro {
@@ -190,7 +196,8 @@ class Engine {
     if constexpr (Reference) {
       return stream_collide_reference(a_, b_, geo.flags, op, zou_he, rounding);
     } else {
-      const bool parallel = geo.fluid_nodes >= kParallelNodes;
+      const bool parallel =
+          geo.fluid_nodes >= (sizeof(C) == sizeof(float) ? kParallelNodesFloatArithmetic : kParallelNodes);
       const bool links = bounce_back_.take_resting_in_kernel();
       LinkExchange* exchange = bounce_back_.take_exchange_in_kernel();
       auto before_row = [&](int y) {
