@@ -330,6 +330,37 @@ def coupling_section(coupling, img, out):
     return lines
 
 
+def thread_section(kernel, coupling, dem):
+    """Issue 11 target 3: 2 threads at >= 0.95 x the speed of 1 thread, for every shipped scene
+    (BM_SceneThreads, alternated step by step) and every benchmark size (the threads:1 and
+    threads:2 runs of one bench run, minutes apart, so noisier)."""
+    lines = ["## Threads: 2 against 1 (issue 11 target 3: >= 0.95 everywhere)", ""]
+    scenes = {n: b for n, b in coupling.items() if "two_over_one" in b}
+    if scenes:
+        lines += ["| shipped scene | ms per step, 1 thread | 2 threads | 2 / 1 thread speed |", "|---|---|---|---|"]
+        for n, b in scenes.items():
+            lines.append(f"| {b.get('label') or n} | {fmt(b.get('ms_1thread'))} | {fmt(b.get('ms_2threads'))} | "
+                         f"{fmt(b['two_over_one'])}{'' if b['two_over_one'] >= 0.95 else ' **below**'} |")
+        lines.append("")
+    pairs = []
+    for data, rate in ((kernel, "MLUPS"), (dem, "particle_steps_per_s")):
+        for n, b in data.items():
+            a = args_of(n)
+            if a.get("threads") != 2 or rate not in b:
+                continue
+            one = data.get(n.replace("threads:2", "threads:1"))
+            if one and one.get(rate):
+                pairs.append((n.replace("threads:2", "threads:1→2"), float(b[rate]) / float(one[rate])))
+    if pairs:
+        lines += ["| benchmark | 2 / 1 thread speed |", "|---|---|"]
+        for n, r in pairs:
+            lines.append(f"| {n} | {fmt(r)}{'' if r >= 0.95 else ' **below**'} |")
+        lines.append("")
+    if not scenes and not pairs:
+        lines += ["No threads:1 / threads:2 pairs and no BM_SceneThreads in the bench directory.", ""]
+    return lines
+
+
 def dem_section(bench_dir, dem, img, out):
     lines = ["## DEM against LAMMPS", ""]
     side = load(os.path.join(bench_dir, "dem_vs_lammps.json"))
@@ -440,8 +471,11 @@ def render(args):
              f"- page rendered {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')} "
              f"at git {git_sha()} by `ci/perf_page.py render`; what the counters mean: benchmarks/README.md", ""]
     lines += kernel_section(medians(kernel_data), img, args.out)
-    lines += coupling_section(medians(load(os.path.join(bench_dir, "bench_coupling.json"))), img, args.out)
-    lines += dem_section(bench_dir, medians(load(os.path.join(bench_dir, "bench_dem_packing.json"))), img, args.out)
+    coupling = medians(load(os.path.join(bench_dir, "bench_coupling.json")))
+    dem = medians(load(os.path.join(bench_dir, "bench_dem_packing.json")))
+    lines += coupling_section({n: b for n, b in coupling.items() if "fluid_ms" in b}, img, args.out)
+    lines += thread_section(medians(kernel_data), coupling, dem)
+    lines += dem_section(bench_dir, dem, img, args.out)
     lines += history_section(read_history(args.history), img, args.out)
     path = os.path.join(args.out, "PERFORMANCE.md")
     with open(path, "w") as f:
