@@ -204,10 +204,12 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   link_terms_.resize(links.size());
   const bool parallel = n > 16384;
   lacking_parts_.resize(std::size_t(parallel ? omp_get_max_threads() : 1));
+  // All reset here, not by their threads: a team smaller than the maximum leaves parts unused,
+  // and those must merge as zeros, not as an earlier step's counts.
+  for (LackingLinks& part : lacking_parts_) part.reset(bodies_);
 #pragma omp parallel if (parallel)
   {
     LackingLinks& mine = lacking_parts_[std::size_t(omp_get_thread_num())];
-    mine.reset(bodies_);
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < n; ++k) {
       const std::int32_t b = link_owner_[std::size_t(k)];
