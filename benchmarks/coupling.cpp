@@ -129,10 +129,13 @@ void BM_CoupledStepScheme(benchmark::State& state) {
 // the first step under the scene's pressure gradient, the grains almost at rest (a lower bound
 // of the mapping's cost during the loading, where the grains creep; the moving packing above
 // is the upper one).
-const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production", "poiseuille"};
+// (kScenes[4], for BM_SceneThreads only: the DEM-only biaxial sample of 600 bonded discs (20 × 30), the
+// scene whose 2-thread run once took 2.6× as long as its 1-thread run, issue 11.)
+const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production", "poiseuille",
+                               "../verification/biaxial/scenes/biaxial_039"};
 
-/// Shipped scene `name` as BM_CoupledScene runs it: resolved, its loading programme dropped,
-/// bonded from the start.
+/// Shipped scene `name` (under scenes/) as BM_CoupledScene runs it: resolved, its loading
+/// programme dropped, bonded from the start.
 json shipped_scene(const std::string& name) {
   const std::string path = std::string(LBDEM_SOURCE_DIR) + "/scenes/" + name + ".json";
   json coupled = lbdem::resolved_scene_json(lbdem::load_scene_file(path));
@@ -197,6 +200,6 @@ BENCHMARK(BM_CoupledStepScheme)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_CoupledScene)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_SceneThreads)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SceneThreads)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
