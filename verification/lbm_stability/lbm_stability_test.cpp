@@ -1,4 +1,5 @@
-// Requirement (issue 3 item 7): for BGK and TRT the largest stable Mach number against τ
+// Requirement (issue 3 item 7): for BGK, TRT and MRT (its default rates, lattice/params.hpp) the
+// largest stable Mach number against τ
 // (0.501 … 1.0) in a lid-driven cavity at a fixed resolution, found by bisection with a clear
 // stability criterion; the measured map is stored in reference-data/lbm_stability/ and compiled
 // into the library (lbm::max_stable_mach), which `lbdem check` uses to refuse scenes outside it.
@@ -19,8 +20,11 @@
 #include <vector>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/collision/collision.hpp"
 #include "lbdem/lattice/fluid.hpp"
 #include "lbdem/lattice/stability_map.hpp"
+#include "lbdem/scene/derived.hpp"
+#include "lbdem/scene/scene.hpp"
 #include "reference.hpp"
 #include "results.hpp"
 
@@ -83,13 +87,15 @@ double largest_stable_mach(CollisionOperator op, double tau) {
 TEST(LbmStability, CompiledTableEqualsCsv) {
   const auto cols = ref().csv_columns("stability_map.csv");
   const auto map = lbdem::lbm::stability_map();
-  ASSERT_EQ(cols.size(), 3u);
+  ASSERT_EQ(cols.size(), 4u);
   ASSERT_EQ(cols[0].size(), map.size());
   for (std::size_t k = 0; k < map.size(); ++k) {
     EXPECT_EQ(cols[0][k], map[k].tau);
     EXPECT_EQ(cols[1][k], map[k].max_mach_bgk);
     EXPECT_EQ(cols[2][k], map[k].max_mach_trt);
+    EXPECT_EQ(cols[3][k], map[k].max_mach_mrt);
   }
+  EXPECT_EQ(lbdem::lbm::max_stable_mach(CollisionOperator::MRT, map[0].tau), map[0].max_mach_mrt);
   // Interpolation and the out-of-range answer the checker relies on.
   EXPECT_EQ(lbdem::lbm::max_stable_mach(CollisionOperator::BGK, map[0].tau), map[0].max_mach_bgk);
   EXPECT_TRUE(std::isnan(lbdem::lbm::max_stable_mach(CollisionOperator::TRT, 0.5)));
@@ -99,15 +105,39 @@ TEST(LbmStability, CompiledTableEqualsCsv) {
               0.5 * (map[0].max_mach_trt + map[1].max_mach_trt), 1e-15);
 }
 
+/// `lbdem check`'s use of the map follows the operator: bad scene 39 (BGK at τ = 0.505, a lid at
+/// Mach 0.09, above BGK's 0.055) is refused, the same scene with MRT (its map: 0.151) admitted;
+/// MRT with other than the default rates is outside what the map covers, so it is admitted
+/// with the map's row saying so (bad scene 94 is MRT above its own map).
+TEST(LbmStability, CheckerUsesTheOperatorsMap) {
+  Results& res = Results::of("lbm_stability");
+  const std::string scene = std::string(LBDEM_SOURCE_DIR) + "/verification/bad-scenes/scenes/39-outside-stability-map.json";
+  auto refused = [&](const std::vector<std::string>& overrides) {
+    const lbdem::Scene sc = lbdem::load_scene_file(scene, overrides);
+    try {
+      lbdem::check_stability(sc, lbdem::derive(sc));
+    } catch (const lbdem::SceneError&) {
+      return true;
+    }
+    return false;
+  };
+  res.expect("bad scene 39 with BGK refused: 1 = yes", refused({}) ? 1.0 : 0.0, "checker_bgk_refuses");
+  res.expect("bad scene 39 with MRT refused: 1 = yes", refused({"fluid.collision.operator=mrt"}) ? 1.0 : 0.0,
+             "checker_mrt_admits");
+  res.expect("bad scene 39 with MRT at a bulk rate of 1.2 refused: 1 = yes",
+             refused({"fluid.collision.operator=mrt", "fluid.collision.bulk_rate=1.2"}) ? 1.0 : 0.0,
+             "checker_mrt_admits");
+}
+
 /// A few points of the stored map: just below it the cavity is stable, just above unstable.
 TEST(LbmStability, FewPointsOfTheMap) {
   Results& res = Results::of("lbm_stability");
   const double margin = ref().value("spot_check_margin");
-  for (CollisionOperator op : {CollisionOperator::BGK, CollisionOperator::TRT}) {
+  for (CollisionOperator op : {CollisionOperator::BGK, CollisionOperator::TRT, CollisionOperator::MRT}) {
     for (double tau : {0.505, 0.55}) {
       const double map_mach = lbdem::lbm::max_stable_mach(op, tau);
       ASSERT_TRUE(std::isfinite(map_mach));
-      const std::string tag = std::string(op == CollisionOperator::BGK ? "BGK" : "TRT") + " tau=" + std::to_string(tau).substr(0, 5);
+      const std::string tag = std::string(lbdem::lbm::collision_name(op)) + " tau=" + std::to_string(tau).substr(0, 5);
       const bool below = stable(op, tau, map_mach / margin);
       const bool above = stable(op, tau, std::min(map_mach * margin, ref().value("mach_high")));
       res.expect("stable at map Mach / margin, " + tag, below ? 1.0 : 0.0, "stable_below");
@@ -121,25 +151,28 @@ TEST(LbmStability, FewPointsOfTheMap) {
 TEST(LbmStability, FullMap) {
   Results& res = Results::of("lbm_stability");
   const auto stored = ref().csv_columns("stability_map.csv");
-  std::vector<double> taus, bgk, trt;
+  std::vector<double> taus, bgk, trt, mrt;
   std::ostringstream csv;
-  csv << "# tau, max stable lid Mach BGK, max stable lid Mach TRT (Lambda = 3/16)\n"
+  csv << "# tau, max stable lid Mach BGK, TRT (Lambda = 3/16), MRT (default rates, lattice/params.hpp)\n"
       << "# measured by verification/lbm_stability (LbmStability.FullMap); criterion in meta.json\n"
-      << "tau,max_mach_bgk,max_mach_trt\n";
+      << "tau,max_mach_bgk,max_mach_trt,max_mach_mrt\n";
   csv.precision(6);
   for (std::size_t k = 0; k < stored[0].size(); ++k) {
     const double tau = stored[0][k];
     const double m_bgk = largest_stable_mach(CollisionOperator::BGK, tau);
     const double m_trt = largest_stable_mach(CollisionOperator::TRT, tau);
+    const double m_mrt = largest_stable_mach(CollisionOperator::MRT, tau);
     taus.push_back(tau);
     bgk.push_back(m_bgk);
     trt.push_back(m_trt);
-    csv << tau << "," << m_bgk << "," << m_trt << "\n";
+    mrt.push_back(m_mrt);
+    csv << tau << "," << m_bgk << "," << m_trt << "," << m_mrt << "\n";
     const std::string tag = "tau=" + std::to_string(tau).substr(0, 5);
     res.expect_against("BGK largest stable Mach, " + tag, m_bgk, stored[1][k], "map_reproduced");
     res.expect_against("TRT largest stable Mach, " + tag, m_trt, stored[2][k], "map_reproduced");
+    if (stored.size() > 3) res.expect_against("MRT largest stable Mach, " + tag, m_mrt, stored[3][k], "map_reproduced");
   }
-  res.series("stability_map", {"tau", "max_mach_bgk", "max_mach_trt"}, {taus, bgk, trt});
+  res.series("stability_map", {"tau", "max_mach_bgk", "max_mach_trt", "max_mach_mrt"}, {taus, bgk, trt, mrt});
   std::ofstream(Results::results_dir() + "/lbm_stability/stability_map_measured.csv") << csv.str();
 }
 

@@ -18,10 +18,17 @@ std::span<const StabilityPoint> stability_map() { return {kMap, std::size(kMap)}
 
 double max_stable_mach(CollisionOperator op, double tau) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (op == CollisionOperator::MRT || !std::isfinite(tau)) return nan;
+  if (!std::isfinite(tau)) return nan;
   const auto map = stability_map();
   if (map.empty() || tau < map.front().tau || tau > map.back().tau) return nan;
-  auto value = [&](const StabilityPoint& p) { return op == CollisionOperator::BGK ? p.max_mach_bgk : p.max_mach_trt; };
+  auto value = [&](const StabilityPoint& p) {
+    switch (op) {
+      case CollisionOperator::BGK: return p.max_mach_bgk;
+      case CollisionOperator::TRT: return p.max_mach_trt;
+      case CollisionOperator::MRT: return p.max_mach_mrt;
+    }
+    return nan;
+  };
   for (std::size_t k = 1; k < map.size(); ++k) {
     if (tau <= map[k].tau) {
       const double s = (tau - map[k - 1].tau) / (map[k].tau - map[k - 1].tau);

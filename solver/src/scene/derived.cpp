@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "lbdem/coupling/stability_map.hpp"
 #include "lbdem/dem/dem_system.hpp"
 #include "lbdem/dem/species_mixing.hpp"
+#include "lbdem/lattice/params.hpp"
 #include "lbdem/lattice/stability_map.hpp"
 #include "lbdem/scene/enum_names.hpp"
 #include "lbdem/scene/make_dem.hpp"
@@ -44,6 +46,17 @@ constexpr double kTauMargin = 1e-3;
 }  // namespace
 
 namespace {
+
+/// The stability map's largest Mach number at τ for this fluid (lattice/stability_map.hpp), or
+/// NaN where the map does not cover it: τ outside its range, or MRT with rates other than the
+/// defaults the map was measured with.
+double map_max_mach(const FluidScene& f, double tau) {
+  const lbm::FluidParams defaults;
+  if (f.collision == CollisionOperator::MRT &&
+      (f.mrt_bulk_rate != defaults.mrt_bulk_rate || f.mrt_epsilon_rate != defaults.mrt_epsilon_rate))
+    return std::numeric_limits<double>::quiet_NaN();
+  return lbm::max_stable_mach(f.collision, tau);
+}
 /// The coupling's measured stability map (coupling/stability_map.hpp) for each disc material of
 /// a coupled scene: (message, refused). Refused: its ρs/ρf and τ lie in a cell where the
 /// settling disc was unstable in every measured run, and its smallest disc is resolved no finer
@@ -270,7 +283,7 @@ void check_stability(const Scene& sc, const DerivedParameters& d) {
                        "supported (the corner node would be undefined)");
     // The measured stability map (verification/lbm_stability): the largest lid Mach number a
     // lid-driven cavity survives at this τ. Outside its τ range the map says nothing (note).
-    const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
+    const double map_mach = map_max_mach(*sc.fluid, d.tau);
     if (std::isfinite(map_mach) && d.mach > map_mach) {
       std::ostringstream m;
       m.precision(3);
@@ -345,11 +358,12 @@ std::string format_derived(const Scene& sc, const DerivedParameters& d) {
     row("expected Mach number", num(d.mach),
         std::string("(limit ").append(num(sc.fluid->mach_limit)).append(")"));
     row("body force (lattice)", num(d.fluid->body_force[0]) + ", " + num(d.fluid->body_force[1]));
-    const double map_mach = lbm::max_stable_mach(sc.fluid->collision, d.tau);
+    const double map_mach = map_max_mach(*sc.fluid, d.tau);
     row("stability map: max stable Mach",
-        std::isfinite(map_mach)                        ? num(map_mach)
-        : sc.fluid->collision == CollisionOperator::MRT ? std::string("not measured for MRT")
-                                                        : std::string("tau outside the map"));
+        std::isfinite(map_mach) ? num(map_mach)
+        : sc.fluid->collision == CollisionOperator::MRT && std::isfinite(lbm::max_stable_mach(CollisionOperator::MRT, d.tau))
+            ? std::string("not measured for these MRT rates (the map's are the defaults)")
+            : std::string("tau outside the map"));
     if (d.grain_diameter_cells > 0) row("grain diameter", num(d.grain_diameter_cells), "lattice units");
   }
   if (sc.solids) {
