@@ -106,14 +106,16 @@ TEST(LbmStability, CompiledTableEqualsCsv) {
 }
 
 /// `lbdem check`'s use of the map follows the operator: bad scene 39 (BGK at τ = 0.505, a lid at
-/// Mach 0.09, above BGK's 0.055) is refused, the same scene with MRT (its map: 0.151) admitted;
-/// MRT with other than the default rates is outside what the map covers, so it is admitted
-/// with the map's row saying so (bad scene 94 is MRT above its own map).
+/// Mach 0.09, above BGK's 0.055) is refused, the same scene with MRT (its map: 0.151) admitted.
+/// Bad scene 94 (MRT at τ = 0.501, Mach 0.054, above MRT's 0.041) is refused; with a bulk rate
+/// other than the default it is outside what the map covers, so it is admitted (the check's
+/// row says so) — only that case tells whether the rates are looked at.
 TEST(LbmStability, CheckerUsesTheOperatorsMap) {
   Results& res = Results::of("lbm_stability");
-  const std::string scene = std::string(LBDEM_SOURCE_DIR) + "/verification/bad-scenes/scenes/39-outside-stability-map.json";
-  auto refused = [&](const std::vector<std::string>& overrides) {
-    const lbdem::Scene sc = lbdem::load_scene_file(scene, overrides);
+  const std::string dir = std::string(LBDEM_SOURCE_DIR) + "/verification/bad-scenes/scenes/";
+  auto refused = [&](const std::vector<std::string>& overrides,
+                     const std::string& scene = "39-outside-stability-map.json") {
+    const lbdem::Scene sc = lbdem::load_scene_file(dir + scene, overrides);
     try {
       lbdem::check_stability(sc, lbdem::derive(sc));
     } catch (const lbdem::SceneError&) {
@@ -127,6 +129,11 @@ TEST(LbmStability, CheckerUsesTheOperatorsMap) {
   res.expect("bad scene 39 with MRT at a bulk rate of 1.2 refused: 1 = yes",
              refused({"fluid.collision.operator=mrt", "fluid.collision.bulk_rate=1.2"}) ? 1.0 : 0.0,
              "checker_mrt_admits");
+  const std::string mrt_scene = "94-outside-mrt-stability-map.json";
+  res.expect("bad scene 94 (MRT, default rates) refused: 1 = yes", refused({}, mrt_scene) ? 1.0 : 0.0,
+             "checker_mrt_refuses");
+  res.expect("bad scene 94 with a bulk rate of 1.2 refused: 1 = yes",
+             refused({"fluid.collision.bulk_rate=1.2"}, mrt_scene) ? 1.0 : 0.0, "checker_mrt_other_rates");
 }
 
 /// A few points of the stored map: just below it the cavity is stable, just above unstable.
