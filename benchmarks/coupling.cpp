@@ -129,16 +129,20 @@ void BM_CoupledStepScheme(benchmark::State& state) {
 // the first step under the scene's pressure gradient, the grains almost at rest (a lower bound
 // of the mapping's cost during the loading, where the grains creep; the moving packing above
 // is the upper one).
-// (kScenes[4], for BM_SceneThreads only: the DEM-only biaxial sample of 600 bonded discs (20 × 30), the
-// scene whose 2-thread run once took 2.6× as long as its 1-thread run, issue 11.)
-const char* const kScenes[] = {"settling_feng1994", "dkt_paper", "sand_production", "poiseuille",
-                               "../verification/biaxial/scenes/biaxial_039"};
+// Paths under the source tree, without .json. kScenes[4], for BM_SceneThreads only: the DEM-only
+// biaxial sample of 600 bonded discs (20 × 30), whose 2-thread run once took 2.6× as long as its
+// 1-thread run (issue 11).
+const char* const kScenes[] = {"scenes/settling_feng1994", "scenes/dkt_paper", "scenes/sand_production",
+                               "scenes/poiseuille", "verification/biaxial/scenes/biaxial_039"};
 
-/// Shipped scene `name` (under scenes/) as BM_CoupledScene runs it: resolved, its loading
-/// programme dropped, bonded from the start.
-json shipped_scene(const std::string& name) {
-  const std::string path = std::string(LBDEM_SOURCE_DIR) + "/scenes/" + name + ".json";
-  json coupled = lbdem::resolved_scene_json(lbdem::load_scene_file(path));
+/// The label of a kScenes entry: its file name.
+std::string scene_label(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
+
+/// Shipped scene `path` as BM_CoupledScene runs it: resolved, its loading programme dropped,
+/// bonded from the start.
+json shipped_scene(const std::string& path) {
+  const std::string file = std::string(LBDEM_SOURCE_DIR) + "/" + path + ".json";
+  json coupled = lbdem::resolved_scene_json(lbdem::load_scene_file(file));
   coupled.erase("loading");
   if (coupled.contains("bonds")) {  // bonded from the start
     coupled["bonds"]["install"] = "at_start";
@@ -149,7 +153,7 @@ json shipped_scene(const std::string& name) {
 }
 
 void BM_CoupledScene(benchmark::State& state) {
-  state.SetLabel(kScenes[state.range(0)]);
+  state.SetLabel(scene_label(kScenes[state.range(0)]));
   const json coupled = shipped_scene(kScenes[state.range(0)]);
   lbdem::Simulation sim(lbdem::load_scene_json(coupled));
   json j = coupled;
@@ -164,7 +168,7 @@ void BM_CoupledScene(benchmark::State& state) {
 // the same load. Counters: ms per step on each, and two_over_one = the 1-thread time over the
 // 2-thread time (the target is ≥ 0.95).
 void BM_SceneThreads(benchmark::State& state) {
-  state.SetLabel(kScenes[state.range(0)]);
+  state.SetLabel(scene_label(kScenes[state.range(0)]));
   const json j = shipped_scene(kScenes[state.range(0)]);
   lbdem::Simulation one(lbdem::load_scene_json(j)), two(lbdem::load_scene_json(j));
   const int max_threads = omp_get_max_threads();
