@@ -75,9 +75,15 @@ void run_pair(benchmark::State& state, lbdem::Simulation& sim, lbdem::Simulation
   for (int k = 0; k < 3; ++k) sim.step(), fluid_only.step();
   const lbdem::Timers t0 = sim.timers(), f0 = fluid_only.timers();
   long steps = 0;
+  long changed = 0, quiet = 0;
   for (auto _ : state) {
     sim.step();
     ++steps;
+    if (sim.coupler()) {
+      const long c = sim.coupler()->covered_last_map() + sim.coupler()->uncovered_last_map();
+      changed += c;
+      quiet += c == 0;
+    }
     state.PauseTiming();
     fluid_only.step();
     state.ResumeTiming();
@@ -87,6 +93,8 @@ void run_pair(benchmark::State& state, lbdem::Simulation& sim, lbdem::Simulation
   const double fluid = (t.fluid - t0.fluid) * per, mapping = (t.mapping - t0.mapping) * per;
   const double forces = (t.hydrodynamics - t0.hydrodynamics) * per, dem = (t.dem - t0.dem) * per;
   const double only = (fluid_only.timers().fluid - f0.fluid) * per;
+  state.counters["changed_per_step"] = double(changed) / double(steps);
+  state.counters["quiet_steps"] = double(quiet) / double(steps);
   state.counters["fluid_ms"] = fluid;
   state.counters["mapping_ms"] = mapping;
   state.counters["forces_ms"] = forces;

@@ -2,13 +2,13 @@
 // scheme, loads into the DEM (coupling/coupler.hpp).
 #include "lbdem/coupling/coupler.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <omp.h>
 
 #include "lbdem/core/error.hpp"
 #include "lbdem/coupling/schemes.hpp"
@@ -72,6 +72,7 @@ void Coupler::set_bodies(const BodySetup& bodies, const dem::DemSystem& dem) {
   const auto n = std::size_t(bodies_.size());
   link_loads_.assign(n, Load{});
   impulse_loads_.assign(n, Load{});
+  owners_version_ = kNoVersion;  // the body indices may have changed with the same geometry
   last_loads_.assign(dem.size(), Load{});
   have_last_ = false;
 }
@@ -146,27 +147,49 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   // events), for eq. (16) in the coming fluid step, and its owner for collect (link_owner_).
   // The domain walls' links are not in the list: the fluid bounces them back itself.
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
+  const std::uint64_t version = fluid_.geometry_version();
+  // The owners of an unchanged geometry are the last map's (a creeping packing: the sand
+  // scene's grains change 0.8 nodes per step, bench_coupling), so only u_w is derived again.
+  const bool owners_known = owners_version_ == version && link_owner_.size() == links.size();
   exchange_.velocity.resize(links.size());
   link_owner_.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
-  // The owner map is read 32 links ahead (a thread's links are one contiguous block): without
-  // it the read of the owner missed the cache, 61 % of this loop's samples (sand scene).
-  constexpr std::ptrdiff_t kAhead = 32;
+  auto link_point = [](const lbm::BoundaryLink& l) {  // x_w, the link's midpoint
+    return Vec{l.x + 0.5 * lbm::d2q9::ex[l.direction], l.y + 0.5 * lbm::d2q9::ey[l.direction]};
+  };
+  if (owners_known) {
+    // Run by run (derive_runs), the body's state in registers. (Links of no body: u_w = 0; the
+    // fluid's solids inside the domain are the mapping's, so there are none.)
+    const auto runs = static_cast<std::ptrdiff_t>(run_body_.size());
+    for (std::int32_t k = 0; k < run_start_.front(); ++k) exchange_.velocity[std::size_t(k)] = Vec{0.0, 0.0};
 #pragma omp parallel for schedule(static) if (n > 16384)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    if (k + kAhead < n) {
-      const auto [x, y] = solid_node(links[std::size_t(k + kAhead)]);
-      mapping_.prefetch_owner(x, y);
+    for (std::ptrdiff_t r = 0; r < runs; ++r) {
+      const Bodies::Body o = bodies_[run_body_[std::size_t(r)]];
+      for (std::int32_t k = run_start_[std::size_t(r)]; k < run_start_[std::size_t(r) + 1]; ++k) {
+        const Vec x = link_point(links[std::size_t(k)]);
+        exchange_.velocity[std::size_t(k)] =
+            link_owner_[std::size_t(k)] == kNoBody ? Vec{0.0, 0.0} : bodies_.velocity(o, x[0], x[1]);
+      }
     }
-    const lbm::BoundaryLink& l = links[std::size_t(k)];
-    const std::int32_t b = link_owner(l);
-    link_owner_[std::size_t(k)] = b;
-    // The fluid's solids inside the domain are the mapping's (kNoBody cannot happen).
-    exchange_.velocity[std::size_t(k)] = b == kNoBody
-                                             ? Vec{0.0, 0.0}
-                                             : bodies_.velocity(b, l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                                                                l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+  } else {
+    // The owner map is read 32 links ahead (a thread's links are one contiguous block): without
+    // it the read of the owner missed the cache, 61 % of this loop's samples (sand scene).
+    constexpr std::ptrdiff_t kAhead = 32;
+#pragma omp parallel for schedule(static) if (n > 16384)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      if (k + kAhead < n) {
+        const auto [x, y] = solid_node(links[std::size_t(k + kAhead)]);
+        mapping_.prefetch_owner(x, y);
+      }
+      const lbm::BoundaryLink& l = links[std::size_t(k)];
+      const std::int32_t b = link_owner(l);
+      link_owner_[std::size_t(k)] = b;
+      const Vec x = link_point(l);
+      exchange_.velocity[std::size_t(k)] = b == kNoBody ? Vec{0.0, 0.0} : bodies_.velocity(b, x[0], x[1]);
+    }
   }
+  if (!owners_known) derive_runs();
+  owners_version_ = version;
   // The walls' populations as the coming step will bounce them back (after the refills).
   if (track_boundary_force_) fluid_.wall_link_populations(wall_exchange_);
 }
@@ -175,34 +198,59 @@ void Coupler::derive_link_owners() {
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   link_owner_.resize(links.size());
   for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
+  derive_runs();
+  owners_version_ = fluid_.geometry_version();
+}
+
+void Coupler::derive_runs() {
+  // A run starts at each link whose body is not the body of the last link that has one.
+  run_start_.clear();
+  run_body_.clear();
+  std::int32_t run = kNoBody;
+  for (std::size_t k = 0; k < link_owner_.size(); ++k) {
+    const std::int32_t b = link_owner_[k];
+    if (b == kNoBody || b == run) continue;
+    run_start_.push_back(std::int32_t(k));
+    run_body_.push_back(b);
+    run = b;
+  }
+  run_start_.push_back(std::int32_t(link_owner_.size()));
 }
 
 template <class S>
 void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
+  Load sum{};
+  int run = kNoBody;  // the body of the run `sum` holds
   for (std::size_t k = 0; k < links.size(); ++k) {
     const lbm::BoundaryLink& l = links[k];
     const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
     const int b = link_owner(l);
     if (b < 0) continue;
+    if (b != run) {
+      if (run >= 0) add_load(link_loads_[std::size_t(run)], sum);
+      run = b;
+      sum = Load{};
+    }
     lacking_.add(bodies_, b, l);
-    bodies_.add(link_loads_[std::size_t(b)], b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
+    bodies_.add(sum, b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
   }
+  if (run >= 0) add_load(link_loads_[std::size_t(run)], sum);
 }
 
 template <class S>
 void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
-  // collect_serial's adds in its order, bit for bit, with the owners map() found (no lookup
-  // per link). The per-link terms (the scheme's δF and its torque about R) and the lacking-link
-  // counts (integers: order-free) are computed in parallel; the serial pass only adds the terms
-  // in link order, each run of consecutive links of one body summed in registers (a body's links
-  // come in runs: those of one fluid node, of one side of a disc in a row) and stored once.
-  // (Measured: splitting the bodies between two threads, each scanning the whole list for its
-  // own, was no faster; the skip of the other thread's bodies mispredicts, sand scene.)
-  const auto n = static_cast<std::ptrdiff_t>(links.size());
-  link_terms_.resize(links.size());
-  const bool parallel = n > 16384;
+  // collect_serial's adds in its order, bit for bit, over the owners and runs map() found (no
+  // lookup per link). The runs are independent: each is summed by one thread in registers (a
+  // body's links come in runs: those of one fluid node, of one side of a disc in a row, 4 links
+  // a run on the sand scene), then the runs' sums are added per body in link order, serially.
+  // The lacking-link counts are integers (order-free), one part per thread, merged.
+  if (run_start_.empty() || std::size_t(run_start_.back()) != links.size())
+    throw std::logic_error("Coupler::collect: the runs were not derived for the current link list");
+  const auto runs = static_cast<std::ptrdiff_t>(run_body_.size());
+  run_sum_.resize(run_body_.size());
+  const bool parallel = links.size() > 16384;
   lacking_parts_.resize(std::size_t(parallel ? omp_get_max_threads() : 1));
   // All reset here, not by their threads: a team smaller than the maximum leaves parts unused,
   // and those must merge as zeros, not as an earlier step's counts.
@@ -211,37 +259,28 @@ void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
   {
     LackingLinks& mine = lacking_parts_[std::size_t(omp_get_thread_num())];
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
-      const std::int32_t b = link_owner_[std::size_t(k)];
-      if (b == kNoBody) continue;
-      const lbm::BoundaryLink& l = links[std::size_t(k)];
-      const Vec f = S::link_force(l.direction, exchange_.velocity[std::size_t(k)], exchange_.f_out[std::size_t(k)],
-                                  exchange_.f_back[std::size_t(k)]);
-      // Integer link counts (lacking_links.hpp). A shell's inner and outer links cancel in
-      // pairs; where two discs' interiors touch, each lacks the outer links there.
-      mine.add(bodies_, b, l);
-      link_terms_[std::size_t(k)] = bodies_.term(b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                                                 l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+    for (std::ptrdiff_t r = 0; r < runs; ++r) {
+      const std::int32_t b = run_body_[std::size_t(r)];
+      const Bodies::Body o = bodies_[b];
+      Load sum{};
+      for (std::int32_t k = run_start_[std::size_t(r)]; k < run_start_[std::size_t(r) + 1]; ++k) {
+        if (link_owner_[std::size_t(k)] == kNoBody) continue;
+        const lbm::BoundaryLink& l = links[std::size_t(k)];
+        const Vec f = S::link_force(l.direction, exchange_.velocity[std::size_t(k)],
+                                    exchange_.f_out[std::size_t(k)], exchange_.f_back[std::size_t(k)]);
+        // Integer link counts (lacking_links.hpp). A shell's inner and outer links cancel in
+        // pairs; where two discs' interiors touch, each lacks the outer links there.
+        mine.add(bodies_, b, l);
+        bodies_.add(sum, o, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
+                    l.y + 0.5 * lbm::d2q9::ey[l.direction]);
+      }
+      run_sum_[std::size_t(r)] = sum;
     }
   }
   for (const LackingLinks& part : lacking_parts_) lacking_.merge(part);
   std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  Load sum{};
-  std::int32_t run = kNoBody;  // the body whose load `sum` holds
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    const std::int32_t b = link_owner_[k];
-    if (b == kNoBody) continue;
-    if (b != run) {
-      if (run >= 0) link_loads_[std::size_t(run)] = sum;
-      run = b;
-      sum = link_loads_[std::size_t(b)];
-    }
-    const Load& t = link_terms_[k];
-    sum.fx += t.fx;
-    sum.fy += t.fy;
-    sum.torque += t.torque;
-  }
-  if (run >= 0) link_loads_[std::size_t(run)] = sum;
+  for (std::ptrdiff_t r = 0; r < runs; ++r)
+    add_load(link_loads_[std::size_t(run_body_[std::size_t(r)])], run_sum_[std::size_t(r)]);
 }
 
 template <class S>

@@ -42,6 +42,7 @@ void Mapping::map(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::vect
   touched_.clear();
   const bool full = !(incremental_ && mark_band(bodies));
   if (full) {
+    quiet_.clear();            // the margins start again with the next incremental map
     if (!solid_list_valid_) {  // after incremental maps: the solid list in node order
       solid_nodes_.clear();
       for (std::size_t n = 0; n < owner_.size(); ++n)
@@ -217,7 +218,8 @@ void Mapping::release(const std::vector<std::int32_t>& new_index, lbm::Fluid& fl
   for (auto& o : owner_)
     if (o != kNone) o = new_index[std::size_t(o)];
   released_ = freed_count;
-  last_.clear();              // the next map is full (mark_band needs the same body list)
+  last_.clear();  // the next map is full (mark_band needs the same body list)
+  quiet_.clear();
   solid_list_valid_ = false;  // ... and takes the solid list from owner_
 }
 

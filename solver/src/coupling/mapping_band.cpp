@@ -5,6 +5,11 @@
 // again against every body that can cover them (the walls, then the discs of the node's cell
 // in index order: walls win, then the lower body), the rule of the full marking. A disc that
 // straddles a periodic side, or went across one, has its old and new wrapped boxes tested again.
+// A creeping disc (a loading's grains: the sand scene's change 0.8 nodes a step in all) is not
+// tested at all while it stays within its margin: the least distance of a node from its circle,
+// taken where its nodes were last tested. Closer than that to the old centre, the new circle
+// leaves every node on the side it was (exact: the margin has 1e-9 δx taken off for the
+// rounding of the shape test, values ~1e2), so no node changed.
 #include <algorithm>
 #include <cmath>
 
@@ -23,6 +28,29 @@ bool crossed(const dem::PeriodicBox& box, const Bodies::Body& a, const Bodies::B
          (box.periodic[1] && std::abs(a.cy - b.cy) > 0.5 * box.length[1]);
 }
 }  // namespace
+
+double Mapping::margin(const Bodies::Body& o) const {
+  // Per row the nodes nearest the circle are the interval's ends and their outer neighbours
+  // (|x − R| is monotone on each side of the centre), or the two nodes beside the centre in a
+  // row the disc does not reach; rows beyond r + 1 are farther than 1, the cap.
+  double m = 1.0;
+  auto near = [&](int x, int y) {
+    if (x < 0 || x >= nx_) return;
+    m = std::min(m, std::abs(std::hypot(x - o.cx, y - o.cy) - o.radius));
+  };
+  const int y0 = std::max(0, int(std::floor(o.cy - o.radius)) - 1);
+  const int y1 = std::min(ny_ - 1, int(std::ceil(o.cy + o.radius)) + 1);
+  for (int y = y0; y <= y1; ++y) {
+    int a, e;
+    Bodies::disc_row(o, y, nx_, a, e);
+    if (a > e) {
+      near(int(std::floor(o.cx)), y), near(int(std::floor(o.cx)) + 1, y);
+    } else {
+      near(a - 1, y), near(a, y), near(e, y), near(e + 1, y);
+    }
+  }
+  return m - 1e-9;
+}
 
 void Mapping::retest_box(const Bodies& bodies, const Bodies::Body& o) {
   int xs[4], ys[4];
@@ -107,9 +135,13 @@ bool Mapping::mark_band(const Bodies& bodies) {
     if (o.nx != l.nx || o.ny != l.ny || (oblique && !same_place(o, l))) return false;
   }
   index_discs(bodies);
+  quiet_.resize(std::size_t(bodies.size()));  // none yet after a restart (the margins are 0)
   for (int b = 0; b < bodies.size(); ++b) {
     const Bodies::Body &o = bodies[b], &l = last_[std::size_t(b)];
     if (same_place(o, l) || (o.shape == Bodies::Shape::Disc && !solid_discs_)) continue;
+    Quiet& q = quiet_[std::size_t(b)];
+    if (q.margin > 0.0 && o.radius == q.radius && std::hypot(o.cx - q.cx, o.cy - q.cy) < q.margin) continue;
+    q.margin = 0.0;
     if (o.shape == Bodies::Shape::HalfPlane) {
       // The rows (columns) between the old and the new plane, one more each side.
       const bool rows = o.nx == 0.0;
@@ -130,6 +162,8 @@ bool Mapping::mark_band(const Bodies& bodies) {
       retest_box(bodies, o);
       continue;
     }
+    // Creeping (moved less than kCreep since the last map): its margin for the coming maps.
+    if (std::hypot(o.cx - l.cx, o.cy - l.cy) < kCreep) q = {o.cx, o.cy, o.radius, margin(o)};
     const int y0 = std::max(0, int(std::floor(std::min(o.cy - o.radius, l.cy - l.radius))));
     const int y1 = std::min(ny_ - 1, int(std::ceil(std::max(o.cy + o.radius, l.cy + l.radius))));
     for (int y = y0; y <= y1; ++y) {

@@ -169,6 +169,10 @@ const std::vector<BoundaryLink>& Fluid::boundary_links() {
   return impl_->geo.current_links(params_);
 }
 
+std::uint64_t Fluid::geometry_version() const {
+  return impl_->geo.version;
+}
+
 Vec Fluid::link_velocity(const BoundaryLink& l) const {
   return impl_->geo.link_velocity(l);
 }

@@ -25,6 +25,12 @@ using Vec = lbm::Vec;
 struct Load {
   double fx = 0.0, fy = 0.0, torque = 0.0;
 };
+/// to += add, component by component.
+inline void add_load(Load& to, const Load& add) {
+  to.fx += add.fx;
+  to.fy += add.fy;
+  to.torque += add.torque;
+}
 
 /// What the coupler needs of the bodies beyond the DEM state, from the caller (SI).
 struct BodySetup {
@@ -67,8 +73,9 @@ class Bodies {
   /// u = U + ω × (x − R) at the point (px, py), ω along +z. The products are fused with their
   /// sums explicitly (one rounding), so that the result does not depend on how the compiler
   /// vectorises a caller's loop.
-  Vec velocity(int b, double px, double py) const {
-    const Body& o = bodies_[std::size_t(b)];
+  Vec velocity(int b, double px, double py) const { return velocity(bodies_[std::size_t(b)], px, py); }
+  /// The same for a copy of a body (a loop over one body's links keeps it in registers).
+  Vec velocity(const Body& o, double px, double py) const {
     const Vec d = offset(o, px, py);
     return {std::fma(-o.omega, d[1], o.ux), std::fma(o.omega, d[0], o.uy)};
   }
@@ -120,15 +127,21 @@ class Bodies {
 
   /// Adds the force (fx, fy), acting at (px, py), and its torque about R to `load`.
   void add(Load& load, int b, double fx, double fy, double px, double py) const {
-    const Load t = term(b, fx, fy, px, py);
+    add(load, bodies_[std::size_t(b)], fx, fy, px, py);
+  }
+  void add(Load& load, const Body& o, double fx, double fy, double px, double py) const {
+    const Load t = term(o, fx, fy, px, py);
     load.fx += t.fx;
     load.fy += t.fy;
     load.torque += t.torque;
   }
   /// What add() adds: (fx, fy) and their torque about disc b's centre.
   Load term(int b, double fx, double fy, double px, double py) const {
-    const Vec d = offset(bodies_[std::size_t(b)], px, py);  // the torque arm x_w − R, minimum image
-    return {fx, fy, std::fma(d[0], fy, -(d[1] * fx))};      // fused as velocity()
+    return term(bodies_[std::size_t(b)], fx, fy, px, py);
+  }
+  Load term(const Body& o, double fx, double fy, double px, double py) const {
+    const Vec d = offset(o, px, py);                    // the torque arm x_w − R, minimum image
+    return {fx, fy, std::fma(d[0], fy, -(d[1] * fx))};  // fused as velocity()
   }
 
  private:

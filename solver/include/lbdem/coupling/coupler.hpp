@@ -143,21 +143,33 @@ class Coupler {
   template <class S>
   void collect();
   // collect's two paths, the same adds in the same order: one serial pass looking each
-  // link's owner up (the reference), and one over the owners map() kept (link_owner_).
+  // link's owner up (the reference), and one over the owners and runs map() kept (link_owner_,
+  // run_start_). The order: per run of consecutive links of one body (links of no body inside
+  // a run are skipped), the run's terms summed from zero in link order, and the runs' sums
+  // added to their body's load in link order.
   template <class S>
   void collect_serial(const std::vector<lbm::BoundaryLink>& links);
   template <class S>
   void collect_by_owner(const std::vector<lbm::BoundaryLink>& links);
   template <class S>
-  void collect_walls();                            // boundary_force_ from wall_exchange_
-  int owner_of(const lbm::BoundaryLink& l) const;  // the body owning a Solid link's node
+  void collect_walls();                                             // boundary_force_ from wall_exchange_
+  int owner_of(const lbm::BoundaryLink& l) const;                   // the body owning a Solid link's node
   std::array<int, 2> solid_node(const lbm::BoundaryLink& l) const;  // its node, periodic image inside
   /// Per link of the current list: its body or kNoBody. map() derives it in its parallel loop,
   /// load() for the restored list (derive_link_owners), both through link_owner.
   static constexpr std::int32_t kNoBody = -1;
   std::int32_t link_owner(const lbm::BoundaryLink& l) const;
   void derive_link_owners();
+  void derive_runs();  // run_start_ and run_body_ from link_owner_
   std::vector<std::int32_t> link_owner_;
+  // The owners hold for the links of this geometry version (Fluid::geometry_version): while
+  // it is unchanged, no node changed side or owner (a hand-over sets a solid velocity), and
+  // map() derives only the links' velocities again.
+  static constexpr std::uint64_t kNoVersion = ~std::uint64_t(0);
+  std::uint64_t owners_version_ = kNoVersion;
+  std::vector<std::int32_t> run_start_;  // the runs' first links, then links.size()
+  std::vector<std::int32_t> run_body_;   // each run's body
+  std::vector<Load> run_sum_;            // collect_by_owner's sum of each run
   bool serial_collect_ = false;
 
   lbm::Fluid& fluid_;
@@ -177,7 +189,6 @@ class Coupler {
   lbm::PartialSaturation partial_;
   LackingLinks lacking_;                             // per-disc link sums of the last collect
   std::vector<LackingLinks> lacking_parts_;          // collect_by_owner's per-thread counts
-  std::vector<Load> link_terms_;                     // collect_by_owner's per-link δF and torque
   LackingModel lacking_model_ = LackingModel::Rest;  // the scheme's (lacking_links.hpp)
   std::vector<Load> link_loads_, impulse_loads_, background_loads_, last_loads_, buoyancy_loads_;
   Vec boundary_force_{0.0, 0.0};

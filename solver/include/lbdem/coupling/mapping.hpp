@@ -74,16 +74,24 @@ class Mapping {
     (void)x, (void)y;
 #endif
   }
-  std::int64_t covered() const { return covered_; }
-  std::int64_t uncovered() const { return uncovered_; }
+  std::int64_t covered() const {
+    return covered_;
+  }
+  std::int64_t uncovered() const {
+    return uncovered_;
+  }
   /// Of uncovered(): the far uncovers of the last map (refilled from their neighbours).
-  std::int64_t uncovered_far() const { return uncovered_far_; }
+  std::int64_t uncovered_far() const {
+    return uncovered_far_;
+  }
 
   /// A node uncovered farther than this from the surface of its body is a far uncover (δx).
   static constexpr double kFarUncover = 1.4142135623730951;  // one diagonal link
 
  private:
-  std::size_t index(int x, int y) const { return std::size_t(x) + std::size_t(nx_) * std::size_t(y); }
+  std::size_t index(int x, int y) const {
+    return std::size_t(x) + std::size_t(nx_) * std::size_t(y);
+  }
   void mark(const Bodies& bodies, Bodies::Shape shape);
   void unmark_stale();
   void events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::vector<Load>& impulses,
@@ -96,6 +104,7 @@ class Mapping {
   void retest_span(const Bodies& bodies, int y, int x0, int x1);
   void retest_box(const Bodies& bodies, const Bodies::Body& o);  // o's box, wrapped
   void remember(const Bodies& bodies);
+  double margin(const Bodies::Body& o) const;  // least distance of a node from o's circle, capped at 1
 
   int nx_, ny_;
   std::vector<std::int32_t> owner_;   // per node: kNone or the owning body
@@ -112,7 +121,14 @@ class Mapping {
   bool solid_list_valid_ = true;    // solid_nodes_ is kept by the full path only
   std::vector<Bodies::Body> last_;  // the bodies as the last map saw them
   std::vector<int> walls_;          // body indices of the half planes
-  static constexpr int kCell = 32;  // the disc lookup grid: cells of kCell × kCell nodes
+  // mapping_band.cpp: a creeping disc's centre and radius where its nodes were last tested, and
+  // its margin there (0: none, the disc is tested whenever it moves).
+  struct Quiet {
+    double cx = 0.0, cy = 0.0, radius = 0.0, margin = 0.0;
+  };
+  std::vector<Quiet> quiet_;
+  static constexpr double kCreep = 0.05;  // δx per map: a disc slower than this gets a margin
+  static constexpr int kCell = 32;        // the disc lookup grid: cells of kCell × kCell nodes
   int cells_x_ = 0, cells_y_ = 0;
   std::vector<int> cell_start_, cell_discs_;  // discs whose box meets cell c, ascending
 };

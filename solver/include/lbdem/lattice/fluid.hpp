@@ -132,6 +132,10 @@ class Fluid {
   /// periodic sides) and across shells, the domain walls' not included (rebuilt if the geometry
   /// changed), in row-major order of the fluid node.
   const std::vector<BoundaryLink>& boundary_links();
+  /// The geometry's version: changes with every rebuild of the lists (a flag or a zone changed)
+  /// and every solid velocity set, so that what a caller derived per link of boundary_links()
+  /// stays valid while it is unchanged (read it after boundary_links()).
+  std::uint64_t geometry_version() const;
   /// The velocity stored for the solid node of link l (set_solid, set_solid_velocity; a domain
   /// wall's side velocity; zero across a shell).
   Vec link_velocity(const BoundaryLink& l) const;
