@@ -32,16 +32,7 @@ Coupler::Coupler(const CouplingParams& params, const BodySetup& bodies, const Ba
       solid_fraction_(fluid.nx(), fluid.ny()) {
   // A periodic DEM axis is a periodic fluid axis (scene/periodicity.hpp): discs straddle it.
   if (bodies_.box().any()) fluid_.set_periodic_bodies(bodies_.box().periodic);
-  const bool registered = Schemes::with(params_.scheme, [&](auto scheme) {
-    using S = decltype(scheme);
-    partially_saturated_ = S::needs_solid_fraction;
-    interior_fluid_ = S::keeps_interior_fluid;
-    lacking_model_ = S::lacking_model;
-    collect_ = &Coupler::collect<S>;
-  });
-  if (!registered)
-    throw SceneError("/coupling/scheme", "the coupling scheme is not registered in this build (available: " +
-                                             Schemes::names() + ")");
+  choose_scheme();
   if (partially_saturated_) {
     mapping_.set_solid_discs(false);
     partial_.linear_weighting = params.psm_weighting == PsmWeighting::Linear;
@@ -49,9 +40,10 @@ Coupler::Coupler(const CouplingParams& params, const BodySetup& bodies, const Ba
   }
   if (interior_fluid_) mapping_.set_interior_discs(true);
   set_bodies(bodies, dem);
-  // The batch link exchange: map() writes u_w per link, the fluid step returns both
-  // populations per link, apply() sums them per body.
+  // The link exchange (coupler_links.cpp): fused into the fluid step's row pass, or the batch
+  // form with its per-link arrays (map() writes u_w, the step both populations, apply() sums).
   exchange_.reference_density = params.wall_density == WallDensity::Reference;
+  set_fused(!interior_fluid_ && !partially_saturated_);
   fluid_.set_link_exchange(&exchange_);
 }
 
@@ -91,31 +83,6 @@ void Coupler::remove_bodies(const std::vector<std::uint8_t>& removed, const Body
   start(dem);  // the survivors' interior fluid (Ladd) keeps its state
 }
 
-std::array<int, 2> Coupler::solid_node(const lbm::BoundaryLink& l) const {
-  // A link across a periodic side points at the halo; its solid node is the image inside.
-  int x = l.solid_x(), y = l.solid_y();
-  if (x < 0) x += fluid_.nx();
-  if (x >= fluid_.nx()) x -= fluid_.nx();
-  if (y < 0) y += fluid_.ny();
-  if (y >= fluid_.ny()) y -= fluid_.ny();
-  return {x, y};
-}
-
-int Coupler::owner_of(const lbm::BoundaryLink& l) const {
-  const auto [x, y] = solid_node(l);
-  return mapping_.owner(x, y);
-}
-
-inline std::int32_t Coupler::link_owner(const lbm::BoundaryLink& l) const {
-  if (l.target == lbm::LinkTarget::Shell) {
-    // The body whose surface the population meets first: the one it starts inside (an inner
-    // link), else the one it enters (an outer link).
-    const std::int32_t inside = mapping_.owner(l.x, l.y);
-    if (inside != Mapping::kNone) return inside;
-  }
-  return std::max(kNoBody, std::int32_t(owner_of(l)));
-}
-
 void Coupler::initialise(const dem::DemSystem& dem) {
   start(dem);
   if (interior_fluid_) {
@@ -143,161 +110,9 @@ void Coupler::map(const dem::DemSystem& dem, std::int64_t step) {
   bodies_.update(dem);
   mapping_.map(bodies_, fluid_, params_.aidun_correction, impulse_loads_, step);
   if (partially_saturated_) solid_fraction_.map(bodies_, fluid_, partial_);
-  // u_w of every body link of the current geometry (boundary_links() rebuilds it after the
-  // events), for eq. (16) in the coming fluid step, and its owner for collect (link_owner_).
-  // The domain walls' links are not in the list: the fluid bounces them back itself.
-  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
-  const std::uint64_t version = fluid_.geometry_version();
-  // The owners of an unchanged geometry are the last map's (a creeping packing: the sand
-  // scene's grains change 0.8 nodes per step, bench_coupling), so only u_w is derived again.
-  const bool owners_known = owners_version_ == version && link_owner_.size() == links.size();
-  exchange_.velocity.resize(links.size());
-  link_owner_.resize(links.size());
-  const auto n = static_cast<std::ptrdiff_t>(links.size());
-  auto link_point = [](const lbm::BoundaryLink& l) {  // x_w, the link's midpoint
-    return Vec{l.x + 0.5 * lbm::d2q9::ex[l.direction], l.y + 0.5 * lbm::d2q9::ey[l.direction]};
-  };
-  if (owners_known) {
-    // Run by run (derive_runs), the body's state in registers. (Links of no body: u_w = 0; the
-    // fluid's solids inside the domain are the mapping's, so there are none.)
-    const auto runs = static_cast<std::ptrdiff_t>(run_body_.size());
-    for (std::int32_t k = 0; k < run_start_.front(); ++k) exchange_.velocity[std::size_t(k)] = Vec{0.0, 0.0};
-#pragma omp parallel for schedule(static) if (n > 16384)
-    for (std::ptrdiff_t r = 0; r < runs; ++r) {
-      const Bodies::Body o = bodies_[run_body_[std::size_t(r)]];
-      for (std::int32_t k = run_start_[std::size_t(r)]; k < run_start_[std::size_t(r) + 1]; ++k) {
-        const Vec x = link_point(links[std::size_t(k)]);
-        exchange_.velocity[std::size_t(k)] =
-            link_owner_[std::size_t(k)] == kNoBody ? Vec{0.0, 0.0} : bodies_.velocity(o, x[0], x[1]);
-      }
-    }
-  } else {
-    // The owner map is read 32 links ahead (a thread's links are one contiguous block): without
-    // it the read of the owner missed the cache, 61 % of this loop's samples (sand scene).
-    constexpr std::ptrdiff_t kAhead = 32;
-#pragma omp parallel for schedule(static) if (n > 16384)
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
-      if (k + kAhead < n) {
-        const auto [x, y] = solid_node(links[std::size_t(k + kAhead)]);
-        mapping_.prefetch_owner(x, y);
-      }
-      const lbm::BoundaryLink& l = links[std::size_t(k)];
-      const std::int32_t b = link_owner(l);
-      link_owner_[std::size_t(k)] = b;
-      const Vec x = link_point(l);
-      exchange_.velocity[std::size_t(k)] = b == kNoBody ? Vec{0.0, 0.0} : bodies_.velocity(b, x[0], x[1]);
-    }
-  }
-  if (!owners_known) derive_runs();
-  owners_version_ = version;
+  map_links();
   // The walls' populations as the coming step will bounce them back (after the refills).
   if (track_boundary_force_) fluid_.wall_link_populations(wall_exchange_);
-}
-
-void Coupler::derive_link_owners() {
-  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
-  link_owner_.resize(links.size());
-  for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
-  derive_runs();
-  owners_version_ = fluid_.geometry_version();
-}
-
-void Coupler::derive_runs() {
-  // A run starts at each link whose body is not the body of the last link that has one.
-  run_start_.clear();
-  run_body_.clear();
-  std::int32_t run = kNoBody;
-  for (std::size_t k = 0; k < link_owner_.size(); ++k) {
-    const std::int32_t b = link_owner_[k];
-    if (b == kNoBody || b == run) continue;
-    run_start_.push_back(std::int32_t(k));
-    run_body_.push_back(b);
-    run = b;
-  }
-  run_start_.push_back(std::int32_t(link_owner_.size()));
-}
-
-template <class S>
-void Coupler::collect_serial(const std::vector<lbm::BoundaryLink>& links) {
-  std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  Load sum{};
-  int run = kNoBody;  // the body of the run `sum` holds
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    const lbm::BoundaryLink& l = links[k];
-    const Vec f = S::link_force(l.direction, exchange_.velocity[k], exchange_.f_out[k], exchange_.f_back[k]);
-    const int b = link_owner(l);
-    if (b < 0) continue;
-    if (b != run) {
-      if (run >= 0) add_load(link_loads_[std::size_t(run)], sum);
-      run = b;
-      sum = Load{};
-    }
-    lacking_.add(bodies_, b, l);
-    bodies_.add(sum, b, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                l.y + 0.5 * lbm::d2q9::ey[l.direction]);
-  }
-  if (run >= 0) add_load(link_loads_[std::size_t(run)], sum);
-}
-
-template <class S>
-void Coupler::collect_by_owner(const std::vector<lbm::BoundaryLink>& links) {
-  // collect_serial's adds in its order, bit for bit, over the owners and runs map() found (no
-  // lookup per link). The runs are independent: each is summed by one thread in registers (a
-  // body's links come in runs: those of one fluid node, of one side of a disc in a row, 4 links
-  // a run on the sand scene), then the runs' sums are added per body in link order, serially.
-  // The lacking-link counts are integers (order-free), one part per thread, merged.
-  if (run_start_.empty() || std::size_t(run_start_.back()) != links.size())
-    throw std::logic_error("Coupler::collect: the runs were not derived for the current link list");
-  const auto runs = static_cast<std::ptrdiff_t>(run_body_.size());
-  run_sum_.resize(run_body_.size());
-  const bool parallel = links.size() > 16384;
-  lacking_parts_.resize(std::size_t(parallel ? omp_get_max_threads() : 1));
-  // All reset here, not by their threads: a team smaller than the maximum leaves parts unused,
-  // and those must merge as zeros, not as an earlier step's counts.
-  for (LackingLinks& part : lacking_parts_) part.reset(bodies_);
-#pragma omp parallel if (parallel)
-  {
-    LackingLinks& mine = lacking_parts_[std::size_t(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t r = 0; r < runs; ++r) {
-      const std::int32_t b = run_body_[std::size_t(r)];
-      const Bodies::Body o = bodies_[b];
-      Load sum{};
-      for (std::int32_t k = run_start_[std::size_t(r)]; k < run_start_[std::size_t(r) + 1]; ++k) {
-        if (link_owner_[std::size_t(k)] == kNoBody) continue;
-        const lbm::BoundaryLink& l = links[std::size_t(k)];
-        const Vec f = S::link_force(l.direction, exchange_.velocity[std::size_t(k)],
-                                    exchange_.f_out[std::size_t(k)], exchange_.f_back[std::size_t(k)]);
-        // Integer link counts (lacking_links.hpp). A shell's inner and outer links cancel in
-        // pairs; where two discs' interiors touch, each lacks the outer links there.
-        mine.add(bodies_, b, l);
-        bodies_.add(sum, o, f[0], f[1], l.x + 0.5 * lbm::d2q9::ex[l.direction],
-                    l.y + 0.5 * lbm::d2q9::ey[l.direction]);
-      }
-      run_sum_[std::size_t(r)] = sum;
-    }
-  }
-  for (const LackingLinks& part : lacking_parts_) lacking_.merge(part);
-  std::fill(link_loads_.begin(), link_loads_.end(), Load{});
-  for (std::ptrdiff_t r = 0; r < runs; ++r)
-    add_load(link_loads_[std::size_t(run_body_[std::size_t(r)])], run_sum_[std::size_t(r)]);
-}
-
-template <class S>
-void Coupler::collect_walls() {
-  // The domain walls' momentum exchange in their link order, from the populations map() read
-  // before the step (Fluid::wall_link_populations: what the step bounced back there).
-  Vec wall{0.0, 0.0};
-  const std::vector<lbm::BoundaryLink>& links = fluid_.wall_links();
-  if (wall_exchange_.f_out.size() != links.size())
-    throw std::logic_error("Coupler::collect: the wall links changed since map()");
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    const Vec f = S::link_force(links[k].direction, wall_exchange_.velocity[k], wall_exchange_.f_out[k],
-                                wall_exchange_.f_back[k]);
-    wall[0] += f[0];
-    wall[1] += f[1];
-  }
-  boundary_force_ = wall;
 }
 
 void Coupler::track_boundary_force(bool on) {
@@ -309,37 +124,6 @@ Vec Coupler::boundary_force() const {
   if (!track_boundary_force_)
     throw std::logic_error("Coupler::boundary_force: call track_boundary_force(true) before the steps");
   return boundary_force_;
-}
-
-template <class S>
-void Coupler::collect() {
-  // The scheme's δF per link, summed per body in link order (deterministic); eqs. (18)–(19)
-  // with the torque of δF about R applied at the link midpoint x_w.
-  // link_owner_ belongs to the current list: map() derives it with every list it makes, and
-  // load() with the restored one (derive_link_owners).
-  const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
-  if (link_owner_.size() != links.size())
-    throw std::logic_error("Coupler::collect: the link owners were not derived for the current link list");
-  lacking_.reset(bodies_);  // both paths count the lacking links (lacking_links.hpp)
-  if (serial_collect_)
-    collect_serial<S>(links);
-  else
-    collect_by_owner<S>(links);
-  if (track_boundary_force_) collect_walls<S>();
-  if constexpr (S::needs_solid_fraction) {
-    // The node forces per owning disc in node order (deterministic), torque about R at the
-    // node (coupling/psm/scheme.hpp).
-    const double tau = fluid_.params().tau;
-    const Vec& body_force = fluid_.params().body_force;
-    const auto nx = std::uint32_t(fluid_.nx());
-    const std::vector<std::int32_t>& owners = solid_fraction_.owners();
-    for (std::size_t k = 0; k < partial_.node.size(); ++k) {
-      const double b = lbm::psm_weight(partial_.solid_fraction[k], tau, partial_.linear_weighting);
-      const Vec f = S::node_force(partial_.momentum[k], b, body_force);
-      const std::uint32_t n = partial_.node[k];
-      bodies_.add(link_loads_[std::size_t(owners[k])], owners[k], f[0], f[1], int(n % nx), int(n / nx));
-    }
-  }
 }
 
 void Coupler::apply(dem::DemSystem& dem) {

@@ -20,9 +20,15 @@
 //    (exchange_links_of_row), the reference in a pass of its own before the kernel. The walls
 //    stay plain, indexed again only when their own list changes (Geometry::wall_version), so
 //    a coupled step does not pay for the box's links.
+//  - fused (the coupling's fast path, LinkExchange::row): the coupling does the links of a row
+//    itself, u_w from its bodies and the momentum exchange summed as it goes, so that no
+//    per-link array is written or read (coupling/coupler_links.cpp). Called where the exchange
+//    would run: in the kernel's row pass, or for every row before the kernel on the reference
+//    path. It writes the solid slots exactly as exchange_links_of_row does.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -76,6 +82,19 @@ struct LinkExchange {
   std::vector<Vec> velocity;
   std::vector<double> f_out, f_back;
   bool reference_density = false;  // ρ0 = 1 in eq. (16) instead of the fluid node's ρ
+  /// Fused: when `context` is set, row_double / row_float (by storage precision) do the links of
+  /// fluid row y, and velocity, f_out and f_back are not used. Not with shell links.
+  void* context = nullptr;
+  void (*row_double)(void* context, Populations<double>& p, const Geometry& geo, int y) = nullptr;
+  void (*row_float)(void* context, Populations<float>& p, const Geometry& geo, int y) = nullptr;
+  bool fused() const { return context != nullptr; }
+  template <class T>
+  void row(Populations<T>& p, const Geometry& geo, int y) const {
+    if constexpr (std::is_same_v<T, double>)
+      row_double(context, p, geo, y);
+    else
+      row_float(context, p, geo, y);
+  }
 };
 
 /// The bounce-back pass of one storage precision, with the split into resting and moving links
@@ -97,6 +116,17 @@ class BounceBack {
     }
     // The domain walls' links as the plain fluid's (outside the exchange), the bodies' through it.
     const auto n = static_cast<std::ptrdiff_t>(geo.links.size());
+    if (exchange->fused()) {
+      if (geo.shell_links > 0)
+        throw std::logic_error("lbm::Fluid: the fused link exchange does not take shell links");
+      plain<Reference>(p, geo, /*bodies=*/false);
+      if (Reference) {
+        for (int y = 0; y < geo.ny; ++y) exchange->row(p, geo, y);
+      } else {
+        exchange_in_kernel_ = exchange;
+      }
+      return;
+    }
     if (exchange->velocity.size() != geo.links.size())
       throw std::logic_error("lbm::Fluid: the link exchange does not match the current boundary links");
     exchange->f_out.resize(geo.links.size());
@@ -145,6 +175,10 @@ class BounceBack {
     // links. Fetch the lines of the links kPrefetchRows rows ahead while this row is updated.
     const bool local = !ex.reference_density;
     if (y + kPrefetchRows < geo.ny) prefetch_row(p, geo, y + kPrefetchRows, local);
+    if (ex.fused()) {
+      ex.row(p, geo, y);
+      return;
+    }
     std::size_t last = ~std::size_t(0);
     T drho = T(0);
     for (int k = geo.row_links[std::size_t(y)]; k < geo.row_links[std::size_t(y) + 1]; ++k) {
@@ -198,7 +232,8 @@ class BounceBack {
   /// Forced inline: out of line, a function whose body is prefetches only is taken by GCC's IPA
   /// pure-const analysis for one without effects, and its calls are deleted (GCC 12 compiled this
   /// one to a bare `ret`, so until then the prefetches never ran).
-  [[gnu::always_inline]] static void prefetch_row(const Populations<T>& p, const Geometry& geo, int y, bool local) {
+  [[gnu::always_inline]] static void prefetch_row(const Populations<T>& p, const Geometry& geo, int y,
+                                                  bool local) {
 #if defined(__GNUC__)
     std::size_t last = ~std::size_t(0);
     for (int k = geo.row_links[std::size_t(y)]; k < geo.row_links[std::size_t(y) + 1]; ++k) {

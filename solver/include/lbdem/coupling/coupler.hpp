@@ -100,13 +100,10 @@ class Coupler {
   void load(ArchiveReader& r, const dem::DemSystem& dem);
 
   /// The plain reference path: every map marks all bodies, the fluid rebuilds its runs and
-  /// links from the whole lattice, and collect sums the links in one serial pass (the
-  /// incremental map and the collect by kept owners are tested against it).
-  void use_reference_mapping() {
-    mapping_.set_incremental(false);
-    fluid_.set_incremental_geometry(false);
-    serial_collect_ = true;
-  }
+  /// links from the whole lattice, the link exchange takes the batch form, and collect sums the
+  /// links in one serial pass (the incremental map, the fused exchange and the collect by kept
+  /// owners are tested against it).
+  void use_reference_mapping();
 
   // ---- introspection (tests, monitors), lattice units. Per body: discs first (body i is
   // particle i), then the DEM walls that bound the fluid (bodies.hpp).
@@ -142,11 +139,11 @@ class Coupler {
   void start(const dem::DemSystem& dem);  // initialise() without the interior fluid's reset
   template <class S>
   void collect();
-  // collect's two paths, the same adds in the same order: one serial pass looking each
-  // link's owner up (the reference), and one over the owners and runs map() kept (link_owner_,
-  // run_start_). The order: per run of consecutive links of one body (links of no body inside
-  // a run are skipped), the run's terms summed from zero in link order, and the runs' sums
-  // added to their body's load in link order.
+  // collect's paths (coupler_links.cpp), the same adds in the same order: one serial pass
+  // looking each link's owner up (the reference), and the runs map() kept (link_owner_,
+  // run_start_), summed by the fused step (fused_row) or by collect_by_owner. The order: per
+  // run (consecutive links of one body in one row), the run's terms summed from zero in link
+  // order, and the runs' sums added to their body's load in link order.
   template <class S>
   void collect_serial(const std::vector<lbm::BoundaryLink>& links);
   template <class S>
@@ -160,7 +157,14 @@ class Coupler {
   static constexpr std::int32_t kNoBody = -1;
   std::int32_t link_owner(const lbm::BoundaryLink& l) const;
   void derive_link_owners();
-  void derive_runs();  // run_start_ and run_body_ from link_owner_
+  void derive_runs(const std::vector<lbm::BoundaryLink>& links);  // the runs from link_owner_
+  void choose_scheme();     // collect_ and the fused rows of params_.scheme
+  void set_fused(bool on);  // the fused link exchange (coupler_links.cpp) or the batch form
+  void map_links();         // map()'s link part: owners and runs, u_w in the batch form
+  void ready_fused();       // the run sums and lacking parts the fused step writes
+  /// The fused exchange of fluid row y (LinkExchange::row; context: the coupler).
+  template <class S, class T>
+  static void fused_row(void* context, lbm::Populations<T>& p, const lbm::Geometry& geo, int y);
   std::vector<std::int32_t> link_owner_;
   // The owners hold for the links of this geometry version (Fluid::geometry_version): while
   // it is unchanged, no node changed side or owner (a hand-over sets a solid velocity), and
@@ -168,8 +172,9 @@ class Coupler {
   static constexpr std::uint64_t kNoVersion = ~std::uint64_t(0);
   std::uint64_t owners_version_ = kNoVersion;
   std::vector<std::int32_t> run_start_;  // the runs' first links, then links.size()
-  std::vector<std::int32_t> run_body_;   // each run's body
-  std::vector<Load> run_sum_;            // collect_by_owner's sum of each run
+  std::vector<std::int32_t> run_body_;   // each run's body (kNoBody: links of no body)
+  std::vector<std::int32_t> row_run_;    // the runs of fluid row y: row_run_[y] .. row_run_[y + 1]
+  std::vector<Load> run_sum_;            // each run's sum (fused_row or collect_by_owner)
   bool serial_collect_ = false;
 
   lbm::Fluid& fluid_;
