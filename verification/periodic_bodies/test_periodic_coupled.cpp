@@ -135,9 +135,26 @@ TEST(PeriodicBodies, DiscCrossingTheSideFeelsTheInteriorForce) {
 }
 
 // ------------------------------------------------------------------------------------------
-TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheSide) {
-  // Three free discs driven along x by gravity through the periodic side, one of them spinning
-  // against a fixed disc that straddles the side; covers and uncovers every step.
+namespace {
+// The scene transposed (x ↔ y): the channel periodic along y, walls in x.
+json transposed(json j) {
+  auto swap = [](json& v) { v = json::array({v[1], v[0]}); };
+  swap(j["domain"]["size"]);
+  json& b = j["fluid"]["boundaries"];
+  std::swap(b["x_min"], b["y_min"]);
+  std::swap(b["x_max"], b["y_max"]);
+  swap(j["solids"]["gravity"]);
+  for (json& p : j["solids"]["particles"]) {
+    swap(p["position"]);
+    if (p.contains("velocity")) swap(p["velocity"]);
+  }
+  return j;
+}
+
+// Three free discs driven by gravity through the periodic side, one of them spinning against a
+// fixed disc that straddles the side; covers and uncovers every step. along_y: the transposed
+// channel (the owners of the links of the rows on both sides of the y side, Coupler's rows).
+void incremental_across(bool along_y) {
   json particles = json::array();
   particles.push_back({{"material", "grain"},
                        {"position", {37e-4, 6e-4}},
@@ -158,7 +175,7 @@ TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheSide) {
                        {"radius", 3e-4},
                        {"angular_velocity", 5.0},
                        {"fixed", true}});
-  const json j = channel(particles, {0.002, 0.0});
+  const json j = along_y ? transposed(channel(particles, {0.002, 0.0})) : channel(particles, {0.002, 0.0});
   lbdem::Simulation fast(lbdem::load_scene_json(j)), plain(lbdem::load_scene_json(j));
   plain.coupler()->use_reference_mapping();
   for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
@@ -177,9 +194,19 @@ TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheSide) {
   for (std::size_t i = 0; i < pa.x.size(); ++i) EXPECT_EQ(pa.x[i], pb.x[i]) << i;
   EXPECT_GT(straddling, 300);  // discs straddle the side for hundreds of disc-steps
   EXPECT_GT(events, 200);      // measured 258: the discs cover and uncover nodes throughout
-  results().inform("incremental map across the side: disc-steps straddling the side in 300 steps",
+  const std::string side = along_y ? " (y side)" : "";
+  results().inform("incremental map across the side" + side + ": disc-steps straddling the side in 300 steps",
                    double(straddling));
-  results().inform("incremental map across the side: nodes covered + uncovered in 300 steps", double(events));
+  results().inform("incremental map across the side" + side + ": nodes covered + uncovered in 300 steps",
+                   double(events));
+}
+}  // namespace
+
+TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheSide) {
+  incremental_across(false);
+}
+TEST(PeriodicBodies, IncrementalMapIsBitwiseTheFullRebuildAcrossTheYSide) {
+  incremental_across(true);
 }
 
 // ------------------------------------------------------------------------------------------

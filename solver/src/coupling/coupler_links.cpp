@@ -95,17 +95,7 @@ void Coupler::map_links() {
   link_owner_.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
   if (!owners_known) {
-    // The owner map is read 32 links ahead (a thread's links are one contiguous block): without
-    // it the read of the owner missed the cache, 61 % of this loop's samples (sand scene).
-    constexpr std::ptrdiff_t kAhead = 32;
-#pragma omp parallel for schedule(static) if (n > 16384)
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
-      if (k + kAhead < n) {
-        const auto [x, y] = solid_node(links[std::size_t(k + kAhead)]);
-        mapping_.prefetch_owner(x, y);
-      }
-      link_owner_[std::size_t(k)] = link_owner(links[std::size_t(k)]);
-    }
+    derive_owners_by_row(links);
     derive_runs(links);
     owners_version_ = version;
   }
@@ -127,36 +117,87 @@ void Coupler::map_links() {
   }
 }
 
+void Coupler::derive_owners_by_row(const std::vector<lbm::BoundaryLink>& links) {
+  // A link's owner is its solid node's (its fluid node's across a shell), so it can have
+  // changed only in the rows of the nodes whose owner the last map changed and the rows on
+  // either side (across a periodic side too: marking a row too many is harmless). There the
+  // geometry derived the links again; every other row holds the links it held, in the same
+  // order, and keeps their owners (the sand scene: a handful of rows of 1396 a step).
+  const std::vector<int>& rows = fluid_.boundary_link_rows();
+  const int ny = fluid_.ny(), nx = fluid_.nx();
+  const bool by_rows = owners_version_ != kNoVersion && link_rows_.size() == rows.size();
+  row_dirty_.assign(std::size_t(ny), std::uint8_t(!by_rows));
+  if (by_rows)
+    for (const std::uint32_t node : mapping_.changed_nodes()) {
+      const int y = int(node / std::uint32_t(nx));
+      for (int d = -1; d <= 1; ++d) row_dirty_[std::size_t((y + d + ny) % ny)] = 1;
+    }
+  old_owner_.swap(link_owner_);
+  link_owner_.resize(links.size());
+  // The owner map is read 32 links ahead: without it the read of the owner missed the cache,
+  // 61 % of the loop's samples (sand scene).
+  constexpr int kAhead = 32;
+#pragma omp parallel for schedule(dynamic, 16) if (links.size() > 16384)
+  for (int y = 0; y < ny; ++y) {
+    const int a = rows[std::size_t(y)], e = rows[std::size_t(y) + 1];
+    if (!row_dirty_[std::size_t(y)] && e - a == link_rows_[std::size_t(y) + 1] - link_rows_[std::size_t(y)]) {
+      std::copy_n(old_owner_.begin() + link_rows_[std::size_t(y)], e - a, link_owner_.begin() + a);
+      continue;
+    }
+    for (int k = a; k < e; ++k) {
+      if (k + kAhead < e) {
+        const auto [x, y_s] = solid_node(links[std::size_t(k + kAhead)]);
+        mapping_.prefetch_owner(x, y_s);
+      }
+      link_owner_[std::size_t(k)] = link_owner(links[std::size_t(k)]);
+    }
+  }
+  link_rows_ = rows;
+}
+
 void Coupler::derive_link_owners() {
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   link_owner_.resize(links.size());
   for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
+  link_rows_ = fluid_.boundary_link_rows();
   derive_runs(links);
   owners_version_ = fluid_.geometry_version();
   if (exchange_.fused()) ready_fused();
 }
 
 void Coupler::derive_runs(const std::vector<lbm::BoundaryLink>& links) {
-  // The runs partition the list: a run starts where the owner (or kNoBody) or the fluid
-  // node's row changes, so that each run lies in one row (the fused exchange sums a run on the
-  // thread that updates its row). row_run_[y] is the first run of row y.
-  run_start_.clear();
-  run_body_.clear();
-  row_run_.assign(std::size_t(fluid_.ny()) + 1, 0);
-  std::int32_t run = kNoBody;
-  int row = -1;
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    const std::int32_t b = link_owner_[k];
-    const int y = links[k].y;
-    if (k > 0 && b == run && y == row) continue;
-    for (int r = row + 1; r <= y; ++r) row_run_[std::size_t(r)] = std::int32_t(run_body_.size());
-    run_start_.push_back(std::int32_t(k));
-    run_body_.push_back(b);
-    run = b;
-    row = y;
+  // The runs partition the list: a run starts at a row's first link and wherever the owner (or
+  // kNoBody) changes within the row, so that each run lies in one row (the fused exchange sums
+  // a run on the thread that updates its row). row_run_[y] is the first run of row y. Rows in
+  // parallel: count, offsets, fill.
+  const std::vector<int>& rows = fluid_.boundary_link_rows();
+  const int ny = fluid_.ny();
+  const bool parallel = links.size() > 16384;
+  auto starts_run = [&](int k, int a) {
+    return k == a || link_owner_[std::size_t(k)] != link_owner_[std::size_t(k) - 1];
+  };
+  row_run_.assign(std::size_t(ny) + 1, 0);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int y = 0; y < ny; ++y) {
+    int count = 0;
+    for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k)
+      count += starts_run(k, rows[std::size_t(y)]);
+    row_run_[std::size_t(y) + 1] = count;
   }
-  for (int r = row + 1; r <= fluid_.ny(); ++r) row_run_[std::size_t(r)] = std::int32_t(run_body_.size());
-  run_start_.push_back(std::int32_t(links.size()));
+  for (int y = 0; y < ny; ++y) row_run_[std::size_t(y) + 1] += row_run_[std::size_t(y)];
+  run_start_.resize(std::size_t(row_run_.back()) + 1);
+  run_body_.resize(std::size_t(row_run_.back()));
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int y = 0; y < ny; ++y) {
+    std::int32_t r = row_run_[std::size_t(y)];
+    for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k)
+      if (starts_run(k, rows[std::size_t(y)])) {
+        run_start_[std::size_t(r)] = k;
+        run_body_[std::size_t(r)] = link_owner_[std::size_t(k)];
+        ++r;
+      }
+  }
+  run_start_.back() = std::int32_t(links.size());
 }
 
 void Coupler::ready_fused() {

@@ -87,12 +87,14 @@ void Mapping::events(const Bodies& bodies, lbm::Fluid& fluid, bool aidun, std::v
   };
   // Covers and body-to-body hand-overs first, then uncovers.
   uncovered_nodes_.clear();
+  changed_nodes_.clear();
   if (full) solid_nodes_.clear();
   for (const std::uint32_t n : touched_) {
     const std::int32_t before = owner_[n], after = wanted_[n];
     const int x = int(n % std::uint32_t(nx_)), y = int(n / std::uint32_t(nx_));
     if (full && after != kNone) solid_nodes_.push_back(n);
     if (before == after) continue;
+    changed_nodes_.push_back(n);
     if (fluid_owner(before) && fluid_owner(after)) {
       // Ladd's shell: the node stays fluid and keeps its populations; only its zone changes.
       fluid.set_zone(x, y, after == kNone ? 0 : after + 1);

@@ -17,9 +17,10 @@ void validate(const FluidParams& p) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("lbm::Fluid: " + what); };
   if (p.nx < 1 || p.ny < 1) fail("lattice size must be at least 1 x 1");
   if (!(p.tau > 0.5) || !std::isfinite(p.tau)) fail("tau must be finite and > 1/2 (eq. 2: nu > 0)");
-  if (p.collision != CollisionOperator::BGK && !(p.trt_magic > 0.0)) fail("TRT/MRT magic parameter must be > 0");
-  if (p.collision == CollisionOperator::MRT &&
-      !(p.mrt_bulk_rate > 0.0 && p.mrt_bulk_rate < 2.0 && p.mrt_epsilon_rate > 0.0 && p.mrt_epsilon_rate < 2.0))
+  if (p.collision != CollisionOperator::BGK && !(p.trt_magic > 0.0))
+    fail("TRT/MRT magic parameter must be > 0");
+  if (p.collision == CollisionOperator::MRT && !(p.mrt_bulk_rate > 0.0 && p.mrt_bulk_rate < 2.0 &&
+                                                 p.mrt_epsilon_rate > 0.0 && p.mrt_epsilon_rate < 2.0))
     fail("MRT bulk and epsilon rates must lie in (0, 2)");
   if (!(p.initial_density > 0.0)) fail("initial density must be > 0");
   const auto& b = p.boundaries;
@@ -171,6 +172,10 @@ const std::vector<BoundaryLink>& Fluid::boundary_links() {
 
 std::uint64_t Fluid::geometry_version() const {
   return impl_->geo.version;
+}
+
+const std::vector<int>& Fluid::boundary_link_rows() const {
+  return impl_->geo.row_links;
 }
 
 Vec Fluid::link_velocity(const BoundaryLink& l) const {

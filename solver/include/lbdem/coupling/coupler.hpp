@@ -157,7 +157,8 @@ class Coupler {
   static constexpr std::int32_t kNoBody = -1;
   std::int32_t link_owner(const lbm::BoundaryLink& l) const;
   void derive_link_owners();
-  void derive_runs(const std::vector<lbm::BoundaryLink>& links);  // the runs from link_owner_
+  void derive_runs(const std::vector<lbm::BoundaryLink>& links);           // the runs from link_owner_
+  void derive_owners_by_row(const std::vector<lbm::BoundaryLink>& links);  // the rows that changed
   void choose_scheme();     // collect_ and the fused rows of params_.scheme
   void set_fused(bool on);  // the fused link exchange (coupler_links.cpp) or the batch form
   void map_links();         // map()'s link part: owners and runs, u_w in the batch form
@@ -174,6 +175,9 @@ class Coupler {
   std::vector<std::int32_t> run_start_;  // the runs' first links, then links.size()
   std::vector<std::int32_t> run_body_;   // each run's body (kNoBody: links of no body)
   std::vector<std::int32_t> row_run_;    // the runs of fluid row y: row_run_[y] .. row_run_[y + 1]
+  std::vector<int> link_rows_;           // the fluid's link rows the owners were derived for
+  std::vector<std::int32_t> old_owner_;  // derive_owners_by_row's last owners
+  std::vector<std::uint8_t> row_dirty_;  // derive_owners_by_row's rows to derive again
   std::vector<Load> run_sum_;            // each run's sum (fused_row or collect_by_owner)
   bool serial_collect_ = false;
 

@@ -74,6 +74,11 @@ class Mapping {
     (void)x, (void)y;
 #endif
   }
+  /// The nodes whose owner the last map changed (covered, uncovered, handed over, a zone
+  /// changed).
+  const std::vector<std::uint32_t>& changed_nodes() const {
+    return changed_nodes_;
+  }
   std::int64_t covered() const {
     return covered_;
   }
@@ -114,6 +119,7 @@ class Mapping {
   std::vector<std::uint32_t> touched_;      // nodes owned before or wanted now
   std::vector<std::uint32_t> solid_nodes_;  // nodes owned after the last map
   std::vector<std::uint32_t> uncovered_nodes_;
+  std::vector<std::uint32_t> changed_nodes_;
   std::int64_t covered_ = 0, uncovered_ = 0, uncovered_far_ = 0, released_ = 0;
   bool incremental_ = true;
   bool solid_discs_ = true;

@@ -136,6 +136,9 @@ class Fluid {
   /// and every solid velocity set, so that what a caller derived per link of boundary_links()
   /// stays valid while it is unchanged (read it after boundary_links()).
   std::uint64_t geometry_version() const;
+  /// The links of fluid row y in boundary_links(): [rows[y], rows[y + 1]) (read it after
+  /// boundary_links()).
+  const std::vector<int>& boundary_link_rows() const;
   /// The velocity stored for the solid node of link l (set_solid, set_solid_velocity; a domain
   /// wall's side velocity; zero across a shell).
   Vec link_velocity(const BoundaryLink& l) const;
