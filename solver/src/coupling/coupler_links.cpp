@@ -144,6 +144,7 @@ void Coupler::derive_owners_by_row(const std::vector<lbm::BoundaryLink>& links) 
       std::copy_n(old_owner_.begin() + link_rows_[std::size_t(y)], e - a, link_owner_.begin() + a);
       continue;
     }
+    row_dirty_[std::size_t(y)] = 1;  // derived again, runs too (derive_runs)
     for (int k = a; k < e; ++k) {
       if (k + kAhead < e) {
         const auto [x, y_s] = solid_node(links[std::size_t(k + kAhead)]);
@@ -160,6 +161,7 @@ void Coupler::derive_link_owners() {
   link_owner_.resize(links.size());
   for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
   link_rows_ = fluid_.boundary_link_rows();
+  row_dirty_.assign(std::size_t(fluid_.ny()), 1);  // every row's runs derived again
   derive_runs(links);
   owners_version_ = fluid_.geometry_version();
   if (exchange_.fused()) ready_fused();
@@ -168,36 +170,38 @@ void Coupler::derive_link_owners() {
 void Coupler::derive_runs(const std::vector<lbm::BoundaryLink>& links) {
   // The runs partition the list: a run starts at a row's first link and wherever the owner (or
   // kNoBody) changes within the row, so that each run lies in one row (the fused exchange sums
-  // a run on the thread that updates its row). row_run_[y] is the first run of row y. Rows in
-  // parallel: count, offsets, fill.
+  // a run on the thread that updates its row). row_run_[y] is the first run of row y. The rows
+  // derive_owners_by_row left alone (row_dirty_ clear) keep their runs, moved with the row's
+  // first link; the others are derived again (serially: a handful of rows a step).
   const std::vector<int>& rows = fluid_.boundary_link_rows();
   const int ny = fluid_.ny();
-  const bool parallel = links.size() > 16384;
-  auto starts_run = [&](int k, int a) {
-    return k == a || link_owner_[std::size_t(k)] != link_owner_[std::size_t(k) - 1];
-  };
-  row_run_.assign(std::size_t(ny) + 1, 0);
-#pragma omp parallel for schedule(static) if (parallel)
+  old_run_start_.swap(run_start_);
+  old_run_body_.swap(run_body_);
+  old_row_run_.swap(row_run_);
+  const bool keep = old_row_run_.size() == std::size_t(ny) + 1;
+  run_start_.clear();
+  run_body_.clear();
+  row_run_.resize(std::size_t(ny) + 1);
   for (int y = 0; y < ny; ++y) {
-    int count = 0;
-    for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k)
-      count += starts_run(k, rows[std::size_t(y)]);
-    row_run_[std::size_t(y) + 1] = count;
-  }
-  for (int y = 0; y < ny; ++y) row_run_[std::size_t(y) + 1] += row_run_[std::size_t(y)];
-  run_start_.resize(std::size_t(row_run_.back()) + 1);
-  run_body_.resize(std::size_t(row_run_.back()));
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int y = 0; y < ny; ++y) {
-    std::int32_t r = row_run_[std::size_t(y)];
-    for (int k = rows[std::size_t(y)]; k < rows[std::size_t(y) + 1]; ++k)
-      if (starts_run(k, rows[std::size_t(y)])) {
-        run_start_[std::size_t(r)] = k;
-        run_body_[std::size_t(r)] = link_owner_[std::size_t(k)];
-        ++r;
+    row_run_[std::size_t(y)] = std::int32_t(run_body_.size());
+    const int a = rows[std::size_t(y)], e = rows[std::size_t(y) + 1];
+    if (keep && !row_dirty_[std::size_t(y)]) {
+      const std::int32_t r0 = old_row_run_[std::size_t(y)], r1 = old_row_run_[std::size_t(y) + 1];
+      const std::int32_t shift = r1 > r0 ? a - old_run_start_[std::size_t(r0)] : 0;
+      for (std::int32_t r = r0; r < r1; ++r) {
+        run_start_.push_back(old_run_start_[std::size_t(r)] + shift);
+        run_body_.push_back(old_run_body_[std::size_t(r)]);
+      }
+      continue;
+    }
+    for (int k = a; k < e; ++k)
+      if (k == a || link_owner_[std::size_t(k)] != link_owner_[std::size_t(k) - 1]) {
+        run_start_.push_back(k);
+        run_body_.push_back(link_owner_[std::size_t(k)]);
       }
   }
-  run_start_.back() = std::int32_t(links.size());
+  row_run_[std::size_t(ny)] = std::int32_t(run_body_.size());
+  run_start_.push_back(std::int32_t(links.size()));
 }
 
 void Coupler::ready_fused() {

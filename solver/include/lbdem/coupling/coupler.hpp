@@ -177,8 +177,9 @@ class Coupler {
   std::vector<std::int32_t> row_run_;    // the runs of fluid row y: row_run_[y] .. row_run_[y + 1]
   std::vector<int> link_rows_;           // the fluid's link rows the owners were derived for
   std::vector<std::int32_t> old_owner_;  // derive_owners_by_row's last owners
-  std::vector<std::uint8_t> row_dirty_;  // derive_owners_by_row's rows to derive again
-  std::vector<Load> run_sum_;            // each run's sum (fused_row or collect_by_owner)
+  std::vector<std::uint8_t> row_dirty_;  // the rows whose owners and runs are derived again
+  std::vector<std::int32_t> old_run_start_, old_run_body_, old_row_run_;  // derive_runs' last runs
+  std::vector<Load> run_sum_;  // each run's sum (fused_row or collect_by_owner)
   bool serial_collect_ = false;
 
   lbm::Fluid& fluid_;
