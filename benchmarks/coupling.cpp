@@ -8,7 +8,10 @@
 // (mapping + forces) / fluid_only, the target of ≤ 0.1, and fluid_over_fluid_only, the target
 // of ≤ 1 (ci/perf_page.py renders them). BM_CoupledStepScheme: the same packing with ladd_shell
 // and psm. BM_CoupledScene: the same counters for shipped scenes. BM_SceneThreads: each shipped
-// scene on 1 against 2 threads (issue 11 target 3).
+// scene on 1 against 2 threads (issue 11 target 3). What the mapping had to do: changed_per_step
+// (nodes covered + uncovered per step), quiet_steps (the fraction of steps with none, whose link
+// owners are kept), fluid_fraction (the fluid nodes over the lattice's: the fluid phase updates
+// those, fluid-only the whole lattice).
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
@@ -103,6 +106,9 @@ void run_pair(benchmark::State& state, lbdem::Simulation& sim, lbdem::Simulation
   state.counters["coupling_overhead_ratio"] = only > 0 ? (mapping + forces) / only : 0.0;
   state.counters["grains"] = double(sim.dem()->size());
   state.counters["links"] = double(sim.fluid()->boundary_links().size());  // of the last step
+  // The fluid nodes over the lattice's: what the fluid phase updates against what fluid-only does.
+  state.counters["fluid_fraction"] =
+      double(sim.fluid()->fluid_nodes()) / (double(sim.fluid()->nx()) * double(sim.fluid()->ny()));
   state.counters["fluid_over_fluid_only"] = only > 0 ? fluid / only : 0.0;
 }
 

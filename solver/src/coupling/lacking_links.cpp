@@ -15,29 +15,6 @@ void LackingLinks::reset(const Bodies& bodies) {
     period_[axis] = box.periodic[axis] ? std::int64_t(std::lround(box.length[axis])) : 0;
 }
 
-void LackingLinks::add(const Bodies& bodies, int b, const lbm::BoundaryLink& l) {
-  const Bodies::Body& o = bodies[b];
-  if (o.shape != Bodies::Shape::Disc) return;
-  Sums& s = sums_[std::size_t(b)];
-  if (!s.anchored) {
-    s.ax = int(std::floor(o.cx));
-    s.ay = int(std::floor(o.cy));
-    s.anchored = true;
-  }
-  // x_f − A as the minimum image on a periodic axis (a disc is smaller than half a period,
-  // bodies.hpp), in integers.
-  auto image = [&](int axis, std::int64_t v) {
-    const std::int64_t n = period_[std::size_t(axis)];
-    if (n == 0) return v;
-    return v > n / 2 ? v - n : (v < -n / 2 ? v + n : v);
-  };
-  const std::int64_t dx = image(0, l.x - s.ax), dy = image(1, l.y - s.ay);
-  const int a = l.direction;
-  ++s.n[std::size_t(a)];
-  s.px[std::size_t(a)] += 2 * dx + lbm::d2q9::ex[a];
-  s.py[std::size_t(a)] += 2 * dy + lbm::d2q9::ey[a];
-}
-
 void LackingLinks::merge(const LackingLinks& other) {
   for (std::size_t b = 0; b < sums_.size() && b < other.sums_.size(); ++b) {
     const Sums& o = other.sums_[b];

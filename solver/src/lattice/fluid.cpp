@@ -174,6 +174,11 @@ std::uint64_t Fluid::geometry_version() const {
   return impl_->geo.version;
 }
 
+std::int64_t Fluid::fluid_nodes() {
+  impl_->geo.current_links(params_);
+  return std::int64_t(impl_->geo.fluid_nodes);
+}
+
 const std::vector<int>& Fluid::boundary_link_rows() const {
   return impl_->geo.row_links;
 }

@@ -136,6 +136,8 @@ class Fluid {
   /// and every solid velocity set, so that what a caller derived per link of boundary_links()
   /// stays valid while it is unchanged (read it after boundary_links()).
   std::uint64_t geometry_version() const;
+  /// The fluid nodes (fluid and Zou–He) of the current geometry (rebuilt if it changed).
+  std::int64_t fluid_nodes();
   /// The links of fluid row y in boundary_links(): [rows[y], rows[y + 1]) (read it after
   /// boundary_links()).
   const std::vector<int>& boundary_link_rows() const;
