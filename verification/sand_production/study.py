@@ -26,7 +26,7 @@ runtime bound is 0.6) so that a run through the bursts finishes and its maximum 
 reported against finding 6's 0.1, not cut short.
 
 Usage: study.py [--resolution coarse|medium|full] [--dt div4|small|paper|divN|both] [--jobs 2]
-                [--force-averaging 1|2]
+                [--force-averaging 1|2] [--collision bgk|trt|mrt]
                 [--strain 0.03] [--out DIR] [--lbdem PATH] [--runs ID,...]
 """
 import argparse
@@ -462,6 +462,9 @@ def main():
     ap.add_argument("--force-averaging", type=int, default=2, choices=[1, 2],
                     help="coupling.force_averaging of every run (default 2, the coupling's default too: the "
                     "period-2 force mode near tau = 1/2, coupling/coupler.hpp; findings.md session 5)")
+    ap.add_argument("--collision", default="", choices=["", "bgk", "trt", "mrt"],
+                    help="fluid.collision.operator of every run (default: the scene's, BGK); MRT holds a higher "
+                    "Mach number near tau = 1/2 (lbdem check's stability map), which a small --dt needs")
     ap.add_argument("--vtk-strain", type=float, default=0.003, help="VTK snapshots every this much strain")
     ap.add_argument("--runs", default="", help="comma-separated run ids (default: all)")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "sand_study"))
@@ -503,6 +506,8 @@ def main():
                     f"fluid.dt={dt!r}", f"fluid.tau={tau!r}", "/output/monitor_interval=0",
                     f"coupling.force_averaging={a.force_averaging}",
                     f"/output/vtk_interval={a.vtk_strain / strain_rate!r}"]
+            if a.collision:
+                sets.append(f"fluid.collision.operator={a.collision}")
             todo.append({"id": rid, "strength": s, "gradient": g, "dt": mode, "dt_s": dt, "tau": tau,
                          "out": os.path.join(a.out, rid), "sets": sets})
     print(f"{len(todo)} runs of {os.path.relpath(scene_path, ROOT)} on {a.jobs} jobs: " +

@@ -65,6 +65,7 @@ void Coupler::set_bodies(const BodySetup& bodies, const dem::DemSystem& dem) {
   link_loads_.assign(n, Load{});
   impulse_loads_.assign(n, Load{});
   owners_version_ = kNoVersion;  // the body indices may have changed with the same geometry
+  lacking_counted_ = lacking_kept_ = false;
   last_loads_.assign(dem.size(), Load{});
   have_last_ = false;
 }

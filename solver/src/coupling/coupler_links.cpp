@@ -113,6 +113,9 @@ void Coupler::map_links() {
       }
     }
   } else {
+    // The lacking-link counts depend on the links, their owners and the discs' anchors only:
+    // while none changed, the last step's hold (the sand scene: most steps).
+    lacking_kept_ = owners_known && lacking_counted_ && lacking_.anchors_hold(bodies_);
     ready_fused();
   }
 }
@@ -209,6 +212,7 @@ void Coupler::ready_fused() {
   // part per thread of the kernel's team. All parts reset here: a team smaller than the maximum
   // leaves parts unused, and those must merge as zeros, not as an earlier step's counts.
   run_sum_.resize(run_body_.size());
+  if (lacking_kept_) return;
   lacking_parts_.resize(std::size_t(omp_get_max_threads()));
   for (LackingLinks& part : lacking_parts_) part.reset(bodies_);
 }
@@ -229,7 +233,8 @@ void Coupler::fused_row(void* context, lbm::Populations<T>& p, const lbm::Geomet
     for (std::int32_t k = c.run_start_[std::size_t(r)]; k < c.run_start_[std::size_t(r) + 1]; ++k) {
       const lbm::BoundaryLink& l = geo.links[std::size_t(k)];
       const Vec x = link_point(l);
-      const Vec u_w = b == kNoBody ? Vec{0.0, 0.0} : c.bodies_.velocity(o, x[0], x[1]);
+      const Vec d = c.bodies_.offset(o, x[0], x[1]);  // x_w − R: u_w's and the torque's arm
+      const Vec u_w = b == kNoBody ? Vec{0.0, 0.0} : Bodies::velocity_at(o, d);
       const std::size_t fluid = p.index(l.x, l.y);
       const int a = l.direction;
       const double eu = lbm::d2q9::ex[a] * u_w[0] + lbm::d2q9::ey[a] * u_w[1];
@@ -242,8 +247,8 @@ void Coupler::fused_row(void* context, lbm::Populations<T>& p, const lbm::Geomet
       p.at(lbm::d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
       if (b == kNoBody) continue;
       const Vec f = S::link_force(a, u_w, double(f_out) + lbm::d2q9::w[a], double(f_back) + lbm::d2q9::w[a]);
-      lacking.add(c.bodies_, b, l);  // integer link counts (lacking_links.hpp)
-      c.bodies_.add(sum, o, f[0], f[1], x[0], x[1]);
+      if (!c.lacking_kept_) lacking.add(c.bodies_, b, l);  // integer link counts (lacking_links.hpp)
+      add_load(sum, Bodies::term_at(d, f[0], f[1]));
     }
     c.run_sum_[std::size_t(r)] = sum;
   }
@@ -333,13 +338,18 @@ void Coupler::collect() {
   if (link_owner_.size() != links.size() || run_start_.empty() ||
       std::size_t(run_start_.back()) != links.size())
     throw std::logic_error("Coupler::collect: the link owners were not derived for the current link list");
-  lacking_.reset(bodies_);  // every path counts the lacking links (lacking_links.hpp)
+  // Every path counts the lacking links (lacking_links.hpp); the fused one keeps them while they
+  // hold (map_links).
+  const bool fused = exchange_.fused() && !serial_collect_;
+  if (!(fused && lacking_kept_)) lacking_.reset(bodies_);
+  lacking_counted_ = fused;
   if (serial_collect_) {
     collect_serial<S>(links);
   } else {
     // The runs' sums (the fused step's or collect_by_owner's), per body in link order.
-    if (!exchange_.fused()) collect_by_owner<S>(links);
-    for (const LackingLinks& part : lacking_parts_) lacking_.merge(part);
+    if (!fused) collect_by_owner<S>(links);
+    if (!(fused && lacking_kept_))
+      for (const LackingLinks& part : lacking_parts_) lacking_.merge(part);
     std::fill(link_loads_.begin(), link_loads_.end(), Load{});
     for (std::size_t r = 0; r < run_body_.size(); ++r)
       if (run_body_[r] != kNoBody) add_load(link_loads_[std::size_t(run_body_[r])], run_sum_[r]);

@@ -75,8 +75,9 @@ class Bodies {
   /// vectorises a caller's loop.
   Vec velocity(int b, double px, double py) const { return velocity(bodies_[std::size_t(b)], px, py); }
   /// The same for a copy of a body (a loop over one body's links keeps it in registers).
-  Vec velocity(const Body& o, double px, double py) const {
-    const Vec d = offset(o, px, py);
+  Vec velocity(const Body& o, double px, double py) const { return velocity_at(o, offset(o, px, py)); }
+  /// The same at the offset d = x − R already taken (offset()).
+  static Vec velocity_at(const Body& o, const Vec& d) {
     return {std::fma(-o.omega, d[1], o.ux), std::fma(o.omega, d[0], o.uy)};
   }
 
@@ -140,7 +141,10 @@ class Bodies {
     return term(bodies_[std::size_t(b)], fx, fy, px, py);
   }
   Load term(const Body& o, double fx, double fy, double px, double py) const {
-    const Vec d = offset(o, px, py);                    // the torque arm x_w − R, minimum image
+    return term_at(offset(o, px, py), fx, fy);  // the torque arm x_w − R, minimum image
+  }
+  /// The same with the arm d = x − R already taken (offset()).
+  static Load term_at(const Vec& d, double fx, double fy) {
     return {fx, fy, std::fma(d[0], fy, -(d[1] * fx))};  // fused as velocity()
   }
 

@@ -179,7 +179,9 @@ class Coupler {
   std::vector<std::int32_t> old_owner_;  // derive_owners_by_row's last owners
   std::vector<std::uint8_t> row_dirty_;  // the rows whose owners and runs are derived again
   std::vector<std::int32_t> old_run_start_, old_run_body_, old_row_run_;  // derive_runs' last runs
-  std::vector<Load> run_sum_;  // each run's sum (fused_row or collect_by_owner)
+  std::vector<Load> run_sum_;     // each run's sum (fused_row or collect_by_owner)
+  bool lacking_counted_ = false;  // lacking_ holds the fused exchange's counts of the last step
+  bool lacking_kept_ = false;     // ... and the coming step keeps them (map_links)
   bool serial_collect_ = false;
 
   lbm::Fluid& fluid_;

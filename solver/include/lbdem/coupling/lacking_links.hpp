@@ -49,6 +49,18 @@ class LackingLinks {
   /// Adds the counts of `other` (reset for the same bodies): the sums are integers, so counting
   /// the links in parts and merging them gives the sums of one pass, whatever the split.
   void merge(const LackingLinks& other);
+  /// Whether the sums still hold for `bodies` over the same links: the same body list, and each
+  /// counted disc's anchor still floor(R) (the fused exchange keeps them while the geometry is
+  /// unchanged, coupler_links.cpp).
+  bool anchors_hold(const Bodies& bodies) const {
+    if (sums_.size() != std::size_t(bodies.size())) return false;
+    for (std::size_t b = 0; b < sums_.size(); ++b) {
+      const Sums& s = sums_[b];
+      const Bodies::Body& o = bodies[int(b)];
+      if (s.anchored && (int(std::floor(o.cx)) != s.ax || int(std::floor(o.cy)) != s.ay)) return false;
+    }
+    return true;
+  }
   /// The load on disc b's lacking links in `model` (lattice units; zero for a wall).
   Load load(const Bodies& bodies, int b, LackingModel model = LackingModel::Rest) const;
 
