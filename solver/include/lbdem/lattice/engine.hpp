@@ -99,7 +99,9 @@ class Engine {
     return {rho, (jx - 0.5 * params_.body_force[0]) / rho, (jy - 0.5 * params_.body_force[1]) / rho};
   }
   /// Eq. (16)'s (f̃_α, f_ᾱ) of link l from the current state (boundary/bounce_back.hpp).
-  std::pair<T, T> bounced_pair(const BoundaryLink& l, const Vec& u_w) const { return lbm::bounced_pair(a_, l, u_w); }
+  std::pair<T, T> bounced_pair(const BoundaryLink& l, const Vec& u_w) const {
+    return lbm::bounced_pair(a_, l, u_w);
+  }
   double population(int x, int y, int i) const { return double(a_.at(i, a_.index(x, y))) + d2q9::w[i]; }
   void set_population(int x, int y, int i, double f) { a_.at(i, a_.index(x, y)) = T(f - d2q9::w[i]); }
   void set_equilibrium(int x, int y, double rho, Vec u) {
@@ -157,11 +159,11 @@ class Engine {
             geo, TRT<C>(params_.tau, params_.trt_magic, params_.body_force[0], params_.body_force[1]),
             rounding);
       case CollisionOperator::MRT:
-        return stream_collide<Reference>(geo,
-                                         MRT<C>(params_.tau, params_.trt_magic, params_.mrt_bulk_rate,
-                                                params_.mrt_epsilon_rate, params_.body_force[0],
-                                                params_.body_force[1]),
-                                         rounding);
+        return stream_collide<Reference>(
+            geo,
+            MRT<C>(params_.tau, params_.trt_magic, params_.mrt_bulk_rate, params_.mrt_epsilon_rate,
+                   params_.body_force[0], params_.body_force[1]),
+            rounding);
     }
     throw std::logic_error("unknown collision operator");
   }
@@ -204,10 +206,21 @@ class Engine {
         if (links) bounce_back_.resting_links_of_row(a_, y);
         if (exchange) BounceBack<T>::exchange_links_of_row(a_, geo, *exchange, y);
       };
-      StepHealth health = streaming_ ? stream_collide_fast<true>(a_, b_, geo.runs, geo.row_runs, op, rounding,
-                                                                 parallel, before_row)
-                                     : stream_collide_fast<false>(a_, b_, geo.runs, geo.row_runs, op,
-                                                                  rounding, parallel, before_row);
+      // Solids inside the rows (more runs than rows): the partial lines' destinations are
+      // prefetched (stream_collide.hpp). Sand scene at the paper's resolution, 1 thread: fluid
+      // phase 20.7–21.2 → 18.7 ms (bench_coupling, alternated).
+      const bool porous = geo.runs.size() > std::size_t(geo.ny);
+      StepHealth health;
+      if (streaming_)
+        health = porous ? stream_collide_fast<true, true>(a_, b_, geo.runs, geo.row_runs, op, rounding,
+                                                          parallel, before_row)
+                        : stream_collide_fast<true, false>(a_, b_, geo.runs, geo.row_runs, op, rounding,
+                                                           parallel, before_row);
+      else
+        health = porous ? stream_collide_fast<false, true>(a_, b_, geo.runs, geo.row_runs, op, rounding,
+                                                           parallel, before_row)
+                        : stream_collide_fast<false, false>(a_, b_, geo.runs, geo.row_runs, op, rounding,
+                                                            parallel, before_row);
       HealthPartial<C> zou_he_health;
       for (const auto& z : geo.zou_he_nodes)
         stream_collide_node(a_, b_, z.x, z.y, op, zou_he, rounding, zou_he_health);

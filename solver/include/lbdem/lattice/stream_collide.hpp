@@ -116,6 +116,9 @@ class PrefetchCursor {
     for (int k = 0; k < kPrefetchLines; ++k) advance();
   }
   bool valid() const { return r_ < static_cast<int>(runs_.size()); }
+  /// Whether the cursor's line is a partial one (a run's end inside it): stored with ordinary
+  /// masked stores, which first read their lines.
+  bool partial() const { return x_ < runs_[r_].x_begin || x_ + line_ > runs_[r_].x_end; }
   /// Offset, in values, from node (x, y) to the cursor's line, the same in every direction.
   std::ptrdiff_t offset(int x, int y, int stride) const {
     return static_cast<std::ptrdiff_t>(runs_[r_].y - y) * stride + (x_ - x);
@@ -292,7 +295,8 @@ inline void stream_collide_node(const Populations<T>& src, Populations<T>& dst, 
 /// the row there, boundary/bounce_back.hpp). Returns the step's health reduction
 /// (lattice/step_health.hpp): each thread folds its nodes in registers and merges its partial
 /// once, at the end (max and min are exact, so they do not depend on the thread count).
-template <bool NonTemporal, class T, class Op, class Rounding, class BeforeRow = void (*)(int)>
+template <bool NonTemporal, bool PrefetchDestination = false, class T, class Op, class Rounding,
+          class BeforeRow = void (*)(int)>
 StepHealth stream_collide_fast(
     const Populations<T>& src, Populations<T>& dst, const std::vector<FluidRun>& runs,
     const std::vector<int>& row_runs, const Op& op, const Rounding& rounding, bool parallel = true,
@@ -326,12 +330,21 @@ StepHealth stream_collide_fast(
         pending = -1;
         mask = 0;
       };
+      // The destination lines of a partial line ahead, for writing: its masked stores read them
+      // first (a full line's non-temporal stores do not).
+      // Only where runs end inside rows (PrefetchDestination, picked by the caller): the test per
+      // line cost 6 % of an all-fluid 4096² lattice (bench_lbm_kernel, 1 thread).
+      auto prefetch_destination = [&](int x, std::ptrdiff_t offset) __attribute__((always_inline)) {
+        if (!PrefetchDestination || !ahead.valid() || !ahead.partial()) return;
+        for (int i = 0; i < d2q9::Q; ++i) __builtin_prefetch(row.to[i] + x + offset, 1, 3);
+      };
       auto partial = [&](int x0, int x1) __attribute__((always_inline)) {  // nodes x0 .. x1 − 1 of a line
         const int line = x0 / kLine * kLine;
         if (line != pending) {
           flush();
           pending = line;
           pending_prefetch = ahead.valid() ? ahead.offset(line, y, stride) : 0;
+          prefetch_destination(line, pending_prefetch);
         }
         mask |= ((1u << (x1 - x0)) - 1u) << (x0 - line);
         ahead.advance();
@@ -342,8 +355,9 @@ StepHealth stream_collide_fast(
         const int first_line = std::min(run.x_end, (x + kLine - 1) / kLine * kLine);
         if (x < first_line) partial(x, first_line), x = first_line;
         for (; x + kLine <= run.x_end; x += kLine) {
-          detail::update_line<NonTemporal>(row, x, ahead.valid() ? ahead.offset(x, y, stride) : 0,
-                                           row_key + x, op, rounding, lines);
+          const std::ptrdiff_t offset = ahead.valid() ? ahead.offset(x, y, stride) : 0;
+          prefetch_destination(x, offset);
+          detail::update_line<NonTemporal>(row, x, offset, row_key + x, op, rounding, lines);
           ahead.advance();
         }
         if (x < run.x_end) partial(x, run.x_end);
