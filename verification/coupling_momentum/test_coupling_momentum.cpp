@@ -405,7 +405,7 @@ TEST(CouplingMomentum, PeriodicCylinderArrayMatchesSanganiAcrivos) {
 // With ladd_shell the discs' nodes stay fluid and change zone (their shell links both ways), the
 // floor's nodes stay solid: the zones go through the same incremental update.
 namespace {
-void incremental_against_full(const std::string& scheme) {
+void incremental_against_full(const std::string& scheme, const std::string& precision = "double") {
   const int n = 64;
   json particles = json::array();
   const double pos[6][2] = {{14.3e-4, 40.7e-4}, {30.1e-4, 44.2e-4}, {47.6e-4, 39.9e-4},
@@ -437,6 +437,7 @@ void incremental_against_full(const std::string& scheme) {
         {"substeps", 2}}},
       {"coupling", {{"scheme", scheme}, {"aidun_correction", true}}},
       {"stop", {{"steps", 10}}}};
+  j["fluid"]["precision"] = precision;
   lbdem::Simulation fast(scene_of(j)), plain(scene_of(j));
   plain.coupler()->use_reference_mapping();
   for (auto* sim : {&fast, &plain}) sim->coupler()->track_boundary_force(true);
@@ -458,15 +459,23 @@ void incremental_against_full(const std::string& scheme) {
   EXPECT_GT(events, 1000);  // the packing covers and uncovers nodes throughout
   // (With ladd_shell the edge nodes stay fluid, only their zone changes: the walls' links stay.)
   if (scheme != "ladd_shell")
-    EXPECT_LT(fewest_wall_links, most_wall_links) << "no node next to the side changed: the walls' merge is untested";
-  const std::string which = scheme == "ladd_shell" ? " (ladd_shell: zone changes)" : "";
-  results().inform("incremental map against the full rebuild" + which + ": nodes covered + uncovered in 150 steps",
-                   double(events));
+    EXPECT_LT(fewest_wall_links, most_wall_links)
+        << "no node next to the side changed: the walls' merge is untested";
+  const std::string which = std::string(scheme == "ladd_shell" ? " (ladd_shell: zone changes)" : "") +
+                            (precision == "double" ? "" : " (" + precision + ")");
+  results().inform(
+      "incremental map against the full rebuild" + which + ": nodes covered + uncovered in 150 steps",
+      double(events));
 }
 }  // namespace
 
 TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuild) {
   incremental_against_full("bounce_back_non_shell");
+}
+// The fused link exchange in float storage (coupler_links.cpp, fused_row<S, float>) against the
+// batch form's in-kernel exchange of the reference path.
+TEST(CouplingMomentum, IncrementalMapIsBitwiseTheFullRebuildInFloat) {
+  incremental_against_full("bounce_back_non_shell", "float");
 }
 TEST(CouplingMomentum, IncrementalZonesOfLaddShellAreBitwiseTheFullRebuild) {
   incremental_against_full("ladd_shell");
