@@ -458,9 +458,10 @@ void incremental_against_full(const std::string& scheme, const std::string& prec
   for (std::size_t i = 0; i < pa.x.size(); ++i) EXPECT_EQ(pa.x[i], pb.x[i]) << i;
   EXPECT_GT(events, 1000);  // the packing covers and uncovers nodes throughout
   // (With ladd_shell the edge nodes stay fluid, only their zone changes: the walls' links stay.)
-  if (scheme != "ladd_shell")
+  if (scheme != "ladd_shell") {
     EXPECT_LT(fewest_wall_links, most_wall_links)
         << "no node next to the side changed: the walls' merge is untested";
+  }
   const std::string which = std::string(scheme == "ladd_shell" ? " (ladd_shell: zone changes)" : "") +
                             (precision == "double" ? "" : " (" + precision + ")");
   results().inform(
