@@ -92,7 +92,6 @@ void Coupler::map_links() {
   const bool owners_known = owners_version_ == version && link_owner_.size() == links.size();
   const bool batch = !exchange_.fused();
   if (batch) exchange_.velocity.resize(links.size());
-  link_owner_.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
   if (!owners_known) {
     derive_owners_by_row(links);
@@ -160,11 +159,10 @@ void Coupler::derive_owners_by_row(const std::vector<lbm::BoundaryLink>& links) 
 }
 
 void Coupler::derive_link_owners() {
+  // map()'s derivation with nothing known: every row derived again.
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
-  link_owner_.resize(links.size());
-  for (std::size_t k = 0; k < links.size(); ++k) link_owner_[k] = link_owner(links[k]);
-  link_rows_ = fluid_.boundary_link_rows();
-  row_dirty_.assign(std::size_t(fluid_.ny()), 1);  // every row's runs derived again
+  owners_version_ = kNoVersion;
+  derive_owners_by_row(links);
   derive_runs(links);
   owners_version_ = fluid_.geometry_version();
   if (exchange_.fused()) ready_fused();
@@ -235,16 +233,9 @@ void Coupler::fused_row(void* context, lbm::Populations<T>& p, const lbm::Geomet
       const Vec x = link_point(l);
       const Vec d = c.bodies_.offset(o, x[0], x[1]);  // x_w − R: u_w's and the torque's arm
       const Vec u_w = b == kNoBody ? Vec{0.0, 0.0} : Bodies::velocity_at(o, d);
-      const std::size_t fluid = p.index(l.x, l.y);
       const int a = l.direction;
-      const double eu = lbm::d2q9::ex[a] * u_w[0] + lbm::d2q9::ey[a] * u_w[1];
-      const T f_out = p.at(a, fluid);
-      T f_back = f_out;
-      if (eu != 0.0) {
-        if (local && fluid != last) drho = lbm::node_drho(p, fluid), last = fluid;
-        f_back = lbm::moving_wall_value(f_out, a, eu, drho);
-      }
-      p.at(lbm::d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
+      const auto [f_out, f_back] = lbm::bounce_row_link(
+          p, l, lbm::d2q9::ex[a] * u_w[0] + lbm::d2q9::ey[a] * u_w[1], local, last, drho);
       if (b == kNoBody) continue;
       const Vec f = S::link_force(a, u_w, double(f_out) + lbm::d2q9::w[a], double(f_back) + lbm::d2q9::w[a]);
       if (!c.lacking_kept_) lacking.add(c.bodies_, b, l);  // integer link counts (lacking_links.hpp)
@@ -340,7 +331,7 @@ void Coupler::collect() {
     throw std::logic_error("Coupler::collect: the link owners were not derived for the current link list");
   // Every path counts the lacking links (lacking_links.hpp); the fused one keeps them while they
   // hold (map_links).
-  const bool fused = exchange_.fused() && !serial_collect_;
+  const bool fused = exchange_.fused();  // never with serial_collect_ (use_reference_mapping)
   if (!(fused && lacking_kept_)) lacking_.reset(bodies_);
   lacking_counted_ = fused;
   if (serial_collect_) {

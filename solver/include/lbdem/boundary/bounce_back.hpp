@@ -76,6 +76,26 @@ inline std::pair<T, T> bounce_back_link(Populations<T>& p, const BoundaryLink& l
   return pair;
 }
 
+/// Eq. (16) for link l in a row pass (exchange_links_of_row, and the coupling's fused rows,
+/// coupling/coupler_links.cpp), e_α·u_w = eu: writes f_ᾱ into the solid slot and returns
+/// (f̃_α, f_ᾱ) in storage form. The links of a node are consecutive, so its density (`local`) is
+/// summed once: `last` is the node whose deviation `drho` holds.
+template <class T>
+[[gnu::always_inline]] inline std::pair<T, T> bounce_row_link(Populations<T>& p, const BoundaryLink& l,
+                                                              double eu, bool local, std::size_t& last,
+                                                              T& drho) {
+  const std::size_t fluid = p.index(l.x, l.y);
+  const int a = l.direction;
+  const T f_out = p.at(a, fluid);
+  T f_back = f_out;
+  if (eu != 0.0) {
+    if (local && fluid != last) drho = node_drho(p, fluid), last = fluid;
+    f_back = moving_wall_value(f_out, a, eu, drho);
+  }
+  p.at(d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
+  return {f_out, f_back};
+}
+
 /// The batch link exchange (see the header comment): velocity[k] is u_w of link k of the
 /// current list; f_out[k], f_back[k] receive the full populations after the pass.
 struct LinkExchange {
@@ -184,16 +204,9 @@ class BounceBack {
     for (int k = geo.row_links[std::size_t(y)]; k < geo.row_links[std::size_t(y) + 1]; ++k) {
       const BoundaryLink& l = geo.links[std::size_t(k)];
       const Vec& u_w = ex.velocity[std::size_t(k)];
-      const std::size_t fluid = p.index(l.x, l.y);
       const int a = l.direction;
-      const double eu = d2q9::ex[a] * u_w[0] + d2q9::ey[a] * u_w[1];
-      const T f_out = p.at(a, fluid);
-      T f_back = f_out;
-      if (eu != 0.0) {
-        if (local && fluid != last) drho = node_drho(p, fluid), last = fluid;
-        f_back = moving_wall_value(f_out, a, eu, drho);
-      }
-      p.at(d2q9::opposite[a], p.index(l.solid_x(), l.solid_y())) = f_back;
+      const auto [f_out, f_back] =
+          bounce_row_link(p, l, d2q9::ex[a] * u_w[0] + d2q9::ey[a] * u_w[1], local, last, drho);
       ex.f_out[std::size_t(k)] = double(f_out) + d2q9::w[a];
       ex.f_back[std::size_t(k)] = double(f_back) + d2q9::w[a];
     }

@@ -210,17 +210,14 @@ class Engine {
       // prefetched (stream_collide.hpp). Sand scene at the paper's resolution, 1 thread: fluid
       // phase 20.7–21.2 → 18.7 ms (bench_coupling, alternated).
       const bool porous = geo.runs.size() > std::size_t(geo.ny);
-      StepHealth health;
-      if (streaming_)
-        health = porous ? stream_collide_fast<true, true>(a_, b_, geo.runs, geo.row_runs, op, rounding,
-                                                          parallel, before_row)
-                        : stream_collide_fast<true, false>(a_, b_, geo.runs, geo.row_runs, op, rounding,
-                                                           parallel, before_row);
-      else
-        health = porous ? stream_collide_fast<false, true>(a_, b_, geo.runs, geo.row_runs, op, rounding,
-                                                           parallel, before_row)
-                        : stream_collide_fast<false, false>(a_, b_, geo.runs, geo.row_runs, op, rounding,
-                                                            parallel, before_row);
+      auto kernel = [&]<bool NonTemporal, bool Porous>() {
+        return stream_collide_fast<NonTemporal, Porous>(a_, b_, geo.runs, geo.row_runs, op, rounding,
+                                                        parallel, before_row);
+      };
+      StepHealth health = streaming_ ? (porous ? kernel.template operator()<true, true>()
+                                               : kernel.template operator()<true, false>())
+                                     : (porous ? kernel.template operator()<false, true>()
+                                               : kernel.template operator()<false, false>());
       HealthPartial<C> zou_he_health;
       for (const auto& z : geo.zou_he_nodes)
         stream_collide_node(a_, b_, z.x, z.y, op, zou_he, rounding, zou_he_health);
