@@ -87,7 +87,7 @@ TEST(SandProduction, CoarsePreparationIsStaticBeforeTheFlow) {
   // The last row of each preparation stage (monitors every step): the criteria held over the last
   // settle_time (> one step), so on it too. The first row of the spin-up is after stop_motion
   // (K = 0 by construction) and would prove nothing.
-  const double target = ref().value("confining_stress");
+  const double target = ref().value("seating_stress");
   for (int k : {0, 1}) {
     const std::string stage = k == 0 ? "consolidation (intact) end: " : "excavation end: ";
     const std::size_t next = first_row_of_stage(r, k + 1);
@@ -120,6 +120,33 @@ TEST(SandProduction, CoarsePreparationIsStaticBeforeTheFlow) {
   const double intact = std::stod(head.substr(at + 16));
   results().inform("discs in the intact sample", intact, "discs");
   results().inform("discs excavated (cavity cut after the consolidation)", intact - n, "discs");
+}
+
+// The weakest bonds (0.0078 N) through the same preparation: consolidated at the seating stress,
+// bonded, excavated and re-equilibrated, the sample must enter the spin-up intact, with no grain
+// produced (paper Fig. 10a). At a seating stress of 111 Pa the excavation broke 1,109 of its bonds
+// and 15 grains fell into the cavity (findings.md session 13), which this test refuses.
+TEST(SandProduction, CoarseWeakestBondsSurviveThePreparation) {
+  const std::string out = Results::results_dir() + "/sand_production/coarse_weak_preparation";
+  fs::remove_all(out);
+  char strength[32], stop[32];
+  std::snprintf(strength, sizeof strength, "%.6g", ref().value("weak_strength"));
+  std::snprintf(stop, sizeof stop, "%.6g", ref().value("weak_preparation_time"));
+  const auto c = lbdem::verify::run_lbdem(
+      "run '" + lbdem::verify::case_scene("sand_production", "sand_coarse") + "' --out '" + out +
+      "' --no-progress --threads 2 --no-vtk --set /output/monitor_interval=0 --set /output/fluid=false" +
+      " --set bonds.normal_strength=" + strength + " --set bonds.shear_strength=" + strength +
+      " --set /stop/time=" + stop);
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  CoarseRun r;
+  r.m = lbdem::verify::read_csv_named(out + "/monitors.csv");
+  const std::size_t spin = first_row_of_stage(r, 2);
+  ASSERT_LT(spin, r.m.at("stage").size()) << "the excavation stage had not ended at the stop time";
+  results().inform("weakest bonds: bonds installed", r.m.at("bonds")[first_row_of_stage(r, 1)], "bonds");
+  results().expect("weakest bonds: broken by the preparation", r.m.at("breaks_total")[spin], "consolidation_breaks");
+  results().expect("weakest bonds: grains produced by the preparation", r.m.at("produced_grains")[spin],
+                   "preparation_produced");
+  results().inform("weakest bonds: preparation's simulated time", r.m.at("time_s")[spin], "s");
 }
 
 TEST(SandProduction, CoarseSpinUpSettlesTheFlux) {
