@@ -169,4 +169,33 @@ TEST(StepHealth, PerStepReductionStopsWhereTheFullPassStops) {
   }
 }
 
+// A monitor row reads the fluid once (Fluid::moments, sim/simulation.cpp): its mass, momentum
+// and largest speed must be the bits of the three separate passes it replaces, for 1 and 2
+// threads and every storage, and its finiteness flag must catch what check_health catches.
+TEST(FluidMoments, OnePassIsBitwiseTheSeparateSums) {
+  auto bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (int variant : {0, 1, 2})
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      Fluid f(cavity(CollisionOperator::TRT, variant, 203, 77));
+      add_obstacle(f);
+      for (int s = 0; s < 40; ++s) f.step();
+      const auto m = f.moments();
+      const auto j = f.total_momentum();
+      EXPECT_TRUE(bits(m.mass, f.total_mass())) << variant << " " << threads;
+      EXPECT_TRUE(bits(m.momentum[0], j[0]) && bits(m.momentum[1], j[1])) << variant << " " << threads;
+      EXPECT_TRUE(bits(m.max_speed, f.max_speed())) << variant << " " << threads;
+      EXPECT_GT(m.max_speed, 0.0);
+      EXPECT_TRUE(m.finite);
+    }
+  omp_set_num_threads(2);
+  Fluid nan(cavity(CollisionOperator::BGK, 0, 32, 32)), negative(cavity(CollisionOperator::BGK, 0, 32, 32));
+  nan.set_population(7, 5, 2, std::nan(""));
+  negative.set_equilibrium(4, 4, -0.5, {0.0, 0.0});
+  EXPECT_FALSE(nan.moments().finite);
+  EXPECT_FALSE(negative.moments().finite);
+  EXPECT_THROW(nan.check_health(0), lbdem::NumericalError);
+  EXPECT_THROW(negative.check_health(0), lbdem::NumericalError);
+}
+
 }  // namespace

@@ -75,6 +75,38 @@ double Fluid::max_speed() const {
   });
 }
 
+Fluid::Moments Fluid::moments() const {
+  const Geometry& geo = impl_->geo;
+  const int nx = params_.nx, ny = params_.ny;
+  return impl_->visit([&](const auto& e) {
+    // Per row: Σ(ρ − 1), the node count, Σρu_x, Σρu_y (the accumulators of total_mass and
+    // total_momentum, in their order), max |u| and finiteness; the rows combined serially.
+    std::vector<std::array<double, 4>> rows(static_cast<std::size_t>(ny));
+    double vmax = 0.0;
+    int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax) reduction(| : bad)
+    for (int y = 0; y < ny; ++y) {
+      std::array<double, 4> r{0.0, 0.0, 0.0, 0.0};
+      for (int x = 0; x < nx; ++x)
+        if (geo.fluid_like(x, y)) {
+          const auto m = e.macro(x, y);
+          r[0] += m.rho - 1.0;
+          r[1] += 1.0;
+          r[2] = std::fma(m.rho, m.ux, r[2]);
+          r[3] = std::fma(m.rho, m.uy, r[3]);
+          const double speed = std::sqrt(m.ux * m.ux + m.uy * m.uy);
+          vmax = std::max(vmax, speed);
+          bad |= int(!std::isfinite(m.rho) || !(m.rho > 0.0) || !std::isfinite(speed));
+        }
+      rows[std::size_t(y)] = r;
+    }
+    std::array<double, 4> total{0.0, 0.0, 0.0, 0.0};
+    for (const auto& r : rows)
+      for (int k = 0; k < 4; ++k) total[k] += r[k];
+    return Moments{total[1] + total[0], {total[2], total[3]}, vmax, bad == 0};
+  });
+}
+
 double Fluid::max_mach() const {
   return max_speed() / std::sqrt(d2q9::cs2);
 }

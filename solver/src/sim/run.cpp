@@ -87,7 +87,9 @@ void timed(double& acc, Fn&& fn) {
 /// DEM's own flags).
 void check_before_write(const Simulation& sim, const Scene& scene, const MonitorRow& row,
                         const std::vector<std::uint8_t>& undefined) {
-  if (sim.has_fluid()) sim.fluid()->check_health(sim.steps(), 2.0 * scene.fluid->mach_limit);
+  // The row's own fluid pass (Simulation::monitor_row) flags the state; the full check then
+  // names the node and throws.
+  if (sim.has_fluid() && row.fluid_flagged) sim.fluid()->check_health(sim.steps(), 2.0 * scene.fluid->mach_limit);
   for (std::size_t i = 0; i < row.values.size(); ++i)
     if (!undefined[i] && !std::isfinite(row.values[i])) {
       std::ostringstream q;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "lbdem/core/error.hpp"
+#include "lbdem/lattice/d2q9.hpp"
 #include "lbdem/scene/make_dem.hpp"
 #include "lbdem/scene/periodicity.hpp"
 
@@ -108,12 +109,22 @@ void Simulation::step() {
 void Simulation::mapping_phase() {
   // The first coupled step after a frozen stage re-maps the bodies without impulses (the fluid
   // did not see them move); the very first step uses the constructor's map.
-  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
+  const double before = mass_ledger_ ? ledger_mass() : 0.0;
+  bool wrote = true;
   if (loading_->take_remap())
     coupler_->initialise(*dem_);
-  else if (steps_ > 0)
+  else if (steps_ > 0) {
     coupler_->map(*dem_, steps_);
-  if (mass_ledger_) mapped_mass_ += fluid_->total_mass() - before;
+    wrote = coupler_->changed_last_map() != 0;  // a map that changed no owner wrote no population
+  }
+  if (wrote) known_mass_.reset();
+  if (mass_ledger_) mapped_mass_ += ledger_mass() - before;
+}
+
+// The fluid's mass now: the last phase's figure while nothing has changed the fluid since.
+double Simulation::ledger_mass() {
+  if (!known_mass_) known_mass_ = fluid_->total_mass();
+  return *known_mass_;
 }
 
 void Simulation::hydrodynamics_phase(bool frozen) {
@@ -125,9 +136,10 @@ void Simulation::hydrodynamics_phase(bool frozen) {
 
 void Simulation::fluid_phase() {
   if (!fluid_) return;
-  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
+  const double before = mass_ledger_ ? ledger_mass() : 0.0;
   fluid_->step();
-  if (mass_ledger_) stepped_mass_ = fluid_->total_mass() - before;
+  known_mass_.reset();
+  if (mass_ledger_) stepped_mass_ = ledger_mass() - before;
   fluid_node_updates_ += double(fluid_->fluid_node_count());  // the geometry of this step
 }
 
@@ -184,9 +196,10 @@ coupling::BodySetup Simulation::body_setup() const {
 void Simulation::after_excavation() {
   const auto removed = loading_->take_excavation();
   if (!removed) return;
-  const double before = mass_ledger_ ? fluid_->total_mass() : 0.0;
+  const double before = mass_ledger_ ? ledger_mass() : 0.0;
   if (coupler_) coupler_->remove_bodies(*removed, body_setup(), *dem_);
-  if (mass_ledger_) mapped_mass_ += fluid_->total_mass() - before;
+  known_mass_.reset();
+  if (mass_ledger_) mapped_mass_ += ledger_mass() - before;
   if (produced_) produced_->remove(*removed);
 }
 
@@ -221,21 +234,23 @@ MonitorRow Simulation::monitor_row() const {
   add("stage", double(loading_->stage()));
   if (fluid_) {
     const auto& u = *derived_.units;
-    add("fluid_mass_lattice", fluid_->total_mass());
+    const auto m = fluid_->moments();  // one pass: the values total_mass() etc. would give
+    r.fluid_flagged = !m.finite || !(m.max_speed / std::sqrt(lbm::d2q9::cs2) <= 2.0 * scene_.fluid->mach_limit);
+    add("fluid_mass_lattice", m.mass);
     // The step's mass ledger (simulation.hpp): the non-shell scheme's covers and uncovers move
     // mass by design (SPEC.md §1.4), so the row's mass is the last row's plus these two.
     if (mass_ledger_) {
       add("fluid_mass_mapped_lattice", mapped_mass_);
       add("fluid_mass_stepped_lattice", stepped_mass_);
     }
-    auto j = fluid_->total_momentum();
+    const auto& j = m.momentum;
     add("fluid_momentum_x_lattice", j[0]);
     add("fluid_momentum_y_lattice", j[1]);
     // the superficial mass flux Σρu_x / (nx ny) that a spin-up stage waits to settle
     add("fluid_flux_x_kg_m2_s",
         j[0] / (double(fluid_->nx()) * double(fluid_->ny())) * u.density_scale() * u.velocity_scale());
-    add("fluid_max_speed_m_s", u.velocity_to_si(fluid_->max_speed()));
-    add("fluid_max_mach", fluid_->max_mach());
+    add("fluid_max_speed_m_s", u.velocity_to_si(m.max_speed));
+    add("fluid_max_mach", m.max_speed / std::sqrt(lbm::d2q9::cs2));  // Fluid::max_mach()
   }
   if (dem_) {
     auto m = dem_->monitors();

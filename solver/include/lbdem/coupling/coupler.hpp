@@ -128,6 +128,9 @@ class Coupler {
   /// interior node's), or -1 (the open fluid; psm's discs own no node, see partial_saturation).
   std::int32_t node_owner(int x, int y) const { return mapping_.owner(x, y); }
   std::int64_t covered_last_map() const { return mapping_.covered(); }
+  /// The nodes whose owner the last map changed (covered, uncovered, handed over): none means
+  /// that map wrote no population.
+  std::size_t changed_last_map() const { return mapping_.changed_nodes().size(); }
   std::int64_t uncovered_last_map() const { return mapping_.uncovered(); }
   std::int64_t uncovered_far_last_map() const { return mapping_.uncovered_far(); }
   /// psm: the partially saturated nodes of the last map and step (empty for other schemes),

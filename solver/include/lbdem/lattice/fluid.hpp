@@ -98,6 +98,17 @@ class Fluid {
   /// max |u| / c_s, c_s = 1/√3.
   double max_mach() const;
   std::size_t fluid_node_count() const;
+  /// What a monitor row reads of the fluid, in one pass over the fluid nodes: mass, momentum
+  /// and largest speed, bitwise those of total_mass(), total_momentum() and max_speed() (each
+  /// accumulator adds in their order), and whether every node has a finite, positive density
+  /// and a finite velocity (false: check_health names the node).
+  struct Moments {
+    double mass = 0;
+    Vec momentum{0.0, 0.0};
+    double max_speed = 0;
+    bool finite = true;
+  };
+  Moments moments() const;
   /// Throws lbdem::NumericalError(step, "node (x, y)", "density = nan") at the first fluid node
   /// (row-major order) whose density is non-finite or ≤ 0, whose velocity is non-finite, or
   /// whose Mach number exceeds mach_limit.

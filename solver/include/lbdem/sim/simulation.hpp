@@ -42,6 +42,9 @@ struct Timers {
 struct MonitorRow {
   std::vector<std::string> names;
   std::vector<double> values;
+  /// The fluid pass of the row found a node that is not finite, has ρ ≤ 0, or moves above the
+  /// runtime bound (twice the scene's Mach limit): Fluid::check_health must name it.
+  bool fluid_flagged = false;
 };
 
 class Simulation {
@@ -66,7 +69,11 @@ class Simulation {
 
   bool has_fluid() const { return fluid_ != nullptr; }
   bool has_dem() const { return dem_ != nullptr; }
-  lbm::Fluid* fluid() { return fluid_.get(); }
+  /// Mutable access: the caller may change the fluid, so the ledger's known mass is dropped.
+  lbm::Fluid* fluid() {
+    known_mass_.reset();
+    return fluid_.get();
+  }
   const lbm::Fluid* fluid() const { return fluid_.get(); }
   dem::DemSystem* dem() { return dem_.get(); }
   const dem::DemSystem* dem() const { return dem_.get(); }
@@ -140,10 +147,14 @@ class Simulation {
   // mass Σρ its mapping events moved (covered nodes' mass out, refilled nodes' mass in, an
   // excavation's released nodes in) and the mass its fluid step changed (the moving-wall term
   // of eq. (16) injects 2 w_α ρ e_α·u_w / c_s² per link; streaming, the collision and the
-  // resting walls conserve it). Off unless asked (keep_mass_ledger): its three mass sums per
-  // step cost about the reads of a fluid step each.
+  // resting walls conserve it). Off unless asked (keep_mass_ledger). Each sum costs about the
+  // reads of a fluid step, so one phase's "after" is the next one's "before": ledger_mass()
+  // sums only when known_mass_ (the mass of the fluid as it is now) is unset, and every change
+  // of the fluid outside the ledger's phases unsets it (load(), the non-const fluid()).
+  double ledger_mass();
   bool mass_ledger_ = false;
   double mapped_mass_ = 0, stepped_mass_ = 0;
+  std::optional<double> known_mass_;
 };
 
 }  // namespace lbdem
