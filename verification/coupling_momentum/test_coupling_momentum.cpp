@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coupled_compare.hpp"
@@ -246,6 +247,68 @@ TEST(CouplingMomentum, FrozenStageRunsTheDemAloneThenRemapsWithoutImpulses) {
   EXPECT_EQ(sim.coupler()->impulse_loads()[0].fy, 0.0);
   for (int s = 0; s < 50; ++s) sim.step();
   EXPECT_GT(sim.fluid()->max_speed(), 0.0);
+}
+
+// ------------------------------------------------------------------------------------------
+// A monitor row reads the fluid once and keeps that pass while the fluid rests (the frozen
+// stage's rows), and the mass ledger reuses one phase's mass as the next one's start
+// (sim/simulation.cpp). Through a frozen stage, its remap and the coupled steps after it, every
+// row must still hold the fluid as it is (bitwise a fresh pass), and the ledger must close.
+TEST(CouplingMomentum, MonitorRowsReadTheFluidAsItIs) {
+  const int n = 48;
+  json j = {
+      {"schema_version", 1},
+      {"name", "rows_read_the_fluid"},
+      {"domain", {{"size", {n * 1e-4, n * 1e-4}}}},
+      {"fluid", fluid_box(n, 0.8, "trt", walls_all_round({0.0, 0.0}))},
+      {"solids",
+       {{"materials", {{"grain", material()}}},
+        {"particles", {{{"material", "grain"}, {"position", {24e-4, 30e-4}}, {"radius", 6e-4}}}},
+        {"gravity", {0.0, -0.05}},
+        {"substeps", 1}}},
+      {"loading",
+       {{{"name", "prepare"}, {"duration", 0.02}, {"fluid", "frozen"}}, {{"name", "run"}, {"duration", 1.0}}}},
+      {"stop", {{"steps", 300}}}};
+  lbdem::Simulation sim(scene_of(j));
+  sim.keep_mass_ledger(true);
+  const auto& fresh = *std::as_const(sim).fluid();  // const access keeps the row's pass
+  auto column = [](const lbdem::MonitorRow& r, const std::string& name) {
+    for (std::size_t i = 0; i < r.names.size(); ++i)
+      if (r.names[i] == name) return r.values[i];
+    ADD_FAILURE() << "no monitor column " << name;
+    return 0.0;
+  };
+  int stale = 0, steps = 0, wrong_split = 0, event_steps = 0;
+  bool first_coupled = true;
+  double worst_ledger = 0, mass_before = fresh.total_mass();
+  while (!sim.finished()) {
+    sim.step();
+    ++steps;
+    const auto row = std::as_const(sim).monitor_row();
+    const double mass = column(row, "fluid_mass_lattice");
+    const auto j_fresh = fresh.total_momentum();
+    stale += mass != fresh.total_mass() || column(row, "fluid_momentum_x_lattice") != j_fresh[0] ||
+             column(row, "fluid_momentum_y_lattice") != j_fresh[1] ||
+             column(row, "fluid_max_mach") != fresh.max_mach();
+    worst_ledger = std::max(worst_ledger, std::abs(mass - mass_before - column(row, "fluid_mass_mapped_lattice") -
+                                                   column(row, "fluid_mass_stepped_lattice")) / mass);
+    mass_before = mass;
+    // The split: a map that covered or uncovered nodes moved mass, one that changed nothing none
+    // (from the second coupled step: the first re-maps afresh and counts its whole marking).
+    if (sim.stage() > 0 && !std::exchange(first_coupled, false)) {
+      const auto* c = sim.coupler();
+      const bool events = c->covered_last_map() + c->uncovered_last_map() > 0;
+      const double mapped = column(row, "fluid_mass_mapped_lattice");
+      wrong_split += events ? mapped == 0.0 : (c->changed_last_map() == 0 && mapped != 0.0);
+      event_steps += events;
+    }
+  }
+  EXPECT_GT(event_steps, 10);
+  EXPECT_EQ(wrong_split, 0) << "steps whose mapped mass does not follow the map's events";
+  EXPECT_GT(steps, 250);
+  EXPECT_GT(fresh.max_speed(), 0.0);
+  EXPECT_EQ(stale, 0) << "rows that did not hold the fluid as it was";
+  EXPECT_LT(worst_ledger, 1e-13) << "M_n - M_n-1 - mapped - stepped, relative";
 }
 
 // ------------------------------------------------------------------------------------------

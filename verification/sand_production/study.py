@@ -18,14 +18,16 @@ Time step (--dt): `paper` keeps the scene's delta t (the paper's dx/dt at every 
 sand_full_small_dt.json (2.5e-5 s at full resolution: the lattice sound speed for the grains'
 bond-failure bursts, reference-data/sand_production/findings.md section 3); `divN` divides it
 by N (e.g. div2: tau' = 1/2 + (tau - 1/2)/2); `both` runs each run with small and paper. The
-default is div4 (coarse: 1.6e-4 s, tau = 0.53125) with coupling.force_averaging 2 (the mean of
-two steps' fluid force; --force-averaging): at this tau the period-2 force mode of
-coupling/coupler.hpp grows in the closing pores, and with both the coarse runs reach strain 0.03
+default is div32 with MRT (coarse: 2e-5 s, tau = 0.50390625, where lbdem check's stability map
+admits Mach 0.12): the smallest divisor measured to hold every coarse run below Mach 0.1 through
+the bursts (0.051-0.070, findings.md session 13; div4 reached 0.35-0.6, div24 0.116), with
+coupling.force_averaging 2 (the mean of two steps' fluid force; --force-averaging): near
+tau = 1/2 the period-2 force mode of coupling/coupler.hpp grows in the closing pores
 (findings.md session 5). The scene's mach_limit is raised to --mach-limit (default 0.3, so the
 runtime bound is 0.6) so that a run through the bursts finishes and its maximum Mach is
 reported against finding 6's 0.1, not cut short.
 
-Usage: study.py [--resolution coarse|medium|full] [--dt div4|small|paper|divN|both] [--jobs 2]
+Usage: study.py [--resolution coarse|medium|full] [--dt div32|small|paper|divN|both] [--jobs 2]
                 [--force-averaging 1|2] [--collision bgk|trt|mrt]
                 [--strain 0.03] [--out DIR] [--lbdem PATH] [--runs ID,...]
 """
@@ -453,7 +455,7 @@ def markdown(report):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--resolution", default="coarse", choices=sorted(SCENES))
-    ap.add_argument("--dt", default="div4", help="small, paper, divN (delta t / N) or both (small and paper)")
+    ap.add_argument("--dt", default="div32", help="small, paper, divN (delta t / N) or both (small and paper)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--strain", type=float, default=0.03)
     ap.add_argument("--strengths", default="0.0078,0.039,0.078")
@@ -462,8 +464,8 @@ def main():
     ap.add_argument("--force-averaging", type=int, default=2, choices=[1, 2],
                     help="coupling.force_averaging of every run (default 2, the coupling's default too: the "
                     "period-2 force mode near tau = 1/2, coupling/coupler.hpp; findings.md session 5)")
-    ap.add_argument("--collision", default="", choices=["", "bgk", "trt", "mrt"],
-                    help="fluid.collision.operator of every run (default: the scene's, BGK); MRT holds a higher "
+    ap.add_argument("--collision", default="mrt", choices=["", "bgk", "trt", "mrt"],
+                    help="fluid.collision.operator of every run ('' keeps the scene's, BGK; default mrt); MRT holds a higher "
                     "Mach number near tau = 1/2 (lbdem check's stability map), which a small --dt needs")
     ap.add_argument("--vtk-strain", type=float, default=0.003, help="VTK snapshots every this much strain")
     ap.add_argument("--runs", default="", help="comma-separated run ids (default: all)")

@@ -1,9 +1,10 @@
 // Requirement (issue 10 items 3-4 and verification 1-6; paper §4.2, Figs. 10-13; SPEC.md §3):
 // one command, verification/sand_production/study.py, runs the paper's seven distinct runs
 // (three bond strengths at dp/dx = 2.86 Pa/m; 0.286 and 0.572 Pa/m for 0.0078 N and 0.078 N) on
-// the coarse scene at δt/4 (τ = 0.53125: the paper's δx/δt cannot hold Mach 0.1 through the
-// bond failure bursts, reference-data/sand_production/findings.md §3) with force_averaging 2 (the
-// period-2 force mode near τ = ½, findings.md session 5), in parallel, draws Figs. 10-13 and
+// the coarse scene at δt/32 with MRT (τ = 0.5039: the paper's δx/δt cannot hold Mach 0.1 through
+// the bond failure bursts, reference-data/sand_production/findings.md §3; δt/32 holds them at
+// 0.05-0.07, findings.md session 13) with force_averaging 2 (the period-2 force mode near τ = ½,
+// findings.md session 5), in parallel, draws Figs. 10-13 and
 // evaluates the findings. Asserted: every run gets through the preparation into the loading and
 // the report holds each finding. Whether a run reaches the study's strain or stops on the
 // runtime Mach bound (exit 3) is reported, as are the findings themselves — the paper's claims,
@@ -28,7 +29,7 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
   const std::string out = Results::results_dir() + "/sand_production_study/coarse";
   const std::string cmd = "/usr/bin/python3 " + root +
                           "/verification/sand_production/study.py --resolution coarse" +
-                          " --dt div4 --force-averaging 2 --jobs 2 --out " + out + " --lbdem " + binary +
+                          " --dt div32 --collision mrt --force-averaging 2 --jobs 2 --out " + out + " --lbdem " + binary +
                           " > " + out + ".log 2>&1";
   std::system(("mkdir -p " + Results::results_dir() + "/sand_production_study").c_str());
   const int rc = std::system(cmd.c_str());

@@ -117,7 +117,7 @@ void Simulation::mapping_phase() {
     coupler_->map(*dem_, steps_);
     wrote = coupler_->changed_last_map() != 0;  // a map that changed no owner wrote no population
   }
-  if (wrote) known_mass_.reset();
+  if (wrote) fluid_changed();
   if (mass_ledger_) mapped_mass_ += ledger_mass() - before;
 }
 
@@ -138,7 +138,7 @@ void Simulation::fluid_phase() {
   if (!fluid_) return;
   const double before = mass_ledger_ ? ledger_mass() : 0.0;
   fluid_->step();
-  known_mass_.reset();
+  fluid_changed();
   if (mass_ledger_) stepped_mass_ = ledger_mass() - before;
   fluid_node_updates_ += double(fluid_->fluid_node_count());  // the geometry of this step
 }
@@ -198,7 +198,7 @@ void Simulation::after_excavation() {
   if (!removed) return;
   const double before = mass_ledger_ ? ledger_mass() : 0.0;
   if (coupler_) coupler_->remove_bodies(*removed, body_setup(), *dem_);
-  known_mass_.reset();
+  fluid_changed();
   if (mass_ledger_) mapped_mass_ += ledger_mass() - before;
   if (produced_) produced_->remove(*removed);
 }
@@ -234,7 +234,8 @@ MonitorRow Simulation::monitor_row() const {
   add("stage", double(loading_->stage()));
   if (fluid_) {
     const auto& u = *derived_.units;
-    const auto m = fluid_->moments();  // one pass: the values total_mass() etc. would give
+    if (!row_moments_) row_moments_ = fluid_->moments();  // one pass, kept while the fluid rests
+    const auto& m = *row_moments_;  // the values total_mass() etc. would give
     r.fluid_flagged = !m.finite || !(m.max_speed / std::sqrt(lbm::d2q9::cs2) <= 2.0 * scene_.fluid->mach_limit);
     add("fluid_mass_lattice", m.mass);
     // The step's mass ledger (simulation.hpp): the non-shell scheme's covers and uncovers move

@@ -27,6 +27,7 @@ void Simulation::save(ArchiveWriter& w) const {
 }
 
 void Simulation::load(ArchiveReader& r) {
+  fluid_changed();
   r.value(time_);
   r.value(steps_);
   if (r.value<double>() != dt_) throw CheckpointError("the checkpoint's time step is not the scene's");

@@ -71,7 +71,7 @@ class Simulation {
   bool has_dem() const { return dem_ != nullptr; }
   /// Mutable access: the caller may change the fluid, so the ledger's known mass is dropped.
   lbm::Fluid* fluid() {
-    known_mass_.reset();
+    fluid_changed();
     return fluid_.get();
   }
   const lbm::Fluid* fluid() const { return fluid_.get(); }
@@ -155,6 +155,14 @@ class Simulation {
   bool mass_ledger_ = false;
   double mapped_mass_ = 0, stepped_mass_ = 0;
   std::optional<double> known_mass_;
+  // The fluid pass of the last monitor row (Fluid::moments), kept while the fluid is unchanged:
+  // the rows of frozen stages read it once.
+  mutable std::optional<lbm::Fluid::Moments> row_moments_;
+  /// Something changed the fluid's populations or geometry: the known figures are stale.
+  void fluid_changed() {
+    known_mass_.reset();
+    row_moments_.reset();
+  }
 };
 
 }  // namespace lbdem
