@@ -206,6 +206,12 @@ TEST(SandProduction, CoarseRunStaysBelowMachLimit) {
   const auto& timers = r.summary["timers"];
   for (const auto& [name, v] : timers.items()) results().inform("timer " + name, v.get<double>(), "s");
   results().inform("wall time (lbdem run, 2 threads)", r.summary["wall_time_s"].get<double>(), "s");
+  // issue 10's performance figure: peak memory against the two population lattices' own size
+  ASSERT_TRUE(r.summary.contains("memory") && r.summary["memory"].contains("peak_rss_over_populations"));
+  const auto& mem = r.summary["memory"];
+  EXPECT_GT(mem["populations_bytes"].get<double>(), 0.0);
+  EXPECT_GE(mem["peak_rss_bytes"].get<double>(), mem["populations_bytes"].get<double>());
+  results().inform("peak resident memory / the populations' own size", mem["peak_rss_over_populations"].get<double>());
   results().inform("steps", r.summary["steps"].get<double>(), "steps");
 }
 

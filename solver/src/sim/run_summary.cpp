@@ -2,6 +2,7 @@
 #include "run_summary.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +57,19 @@ nlohmann::json summary_json(const Simulation& sim, const Scene& scene, const Mon
                         {"dx_m", sim.derived().units->dx()},
                         {"dt_s", sim.derived().units->dt()},
                         {"tau", sim.derived().tau}};
+  }
+  // Peak resident memory of the process (getrusage; Linux reports kB), against the two
+  // population lattices' own size (9 directions × nx × ny values each, no halo or padding):
+  // issue 10's performance target reads ≤ 1.5 × that.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  summary["memory"] = {{"peak_rss_bytes", double(usage.ru_maxrss) * 1024.0}};
+  if (sim.has_fluid()) {
+    const auto& p = sim.fluid()->params();
+    const double value = p.precision == lbm::Precision::Float ? 4.0 : 8.0;
+    const double populations = 2.0 * 9.0 * double(p.nx) * double(p.ny) * value;
+    summary["memory"]["populations_bytes"] = populations;
+    summary["memory"]["peak_rss_over_populations"] = double(usage.ru_maxrss) * 1024.0 / populations;
   }
   if (sim.has_dem()) {
     auto b = sim.dem()->breaks();
