@@ -304,6 +304,24 @@ TEST(CouplingMomentum, MonitorRowsReadTheFluidAsItIs) {
     }
   }
   EXPECT_GT(event_steps, 10);
+  // Rows every 10 steps: fluid_max_mach_steps holds the largest Mach of the steps between them.
+  lbdem::Simulation sparse(scene_of(j));
+  const auto& sf = *std::as_const(sparse).fluid();
+  double worst_max = 0, between = 0;
+  int rows = 0;
+  for (int s = 1; s <= 250; ++s) {
+    sparse.step();
+    between = std::max(between, sf.max_mach());
+    if (s % 10 != 0) continue;
+    const auto row = std::as_const(sparse).monitor_row();
+    sparse.row_written();
+    worst_max = std::max(worst_max, std::abs(column(row, "fluid_max_mach_steps") - between) / std::max(between, 1e-300));
+    EXPECT_GE(column(row, "fluid_max_mach_steps"), column(row, "fluid_max_mach"));
+    between = 0;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 25);
+  EXPECT_LT(worst_max, 1e-12) << "fluid_max_mach_steps against the largest max_mach() between the rows";
   EXPECT_EQ(wrong_split, 0) << "steps whose mapped mass does not follow the map's events";
   EXPECT_GT(steps, 250);
   EXPECT_GT(fresh.max_speed(), 0.0);

@@ -113,8 +113,11 @@ def summarise(m):
     s["breaks_at_0.024"] = value_at_strain(m, "breaks_total", STATE_STRAIN)
     s["produced_end"] = m["produced_grains"][rows[-1]]
     s["produced_at_0.024"] = value_at_strain(m, "produced_grains", STATE_STRAIN)
-    s["max_mach_run"] = max(m["fluid_max_mach"])
-    s["max_mach_loading"] = max(m["fluid_max_mach"][i] for i in rows)
+    # fluid_max_mach_steps: the largest Mach of every step since the previous row, so that rows
+    # at an interval miss no peak (a column since session 13; older runs have the row's own).
+    mach = m.get("fluid_max_mach_steps", m["fluid_max_mach"])
+    s["max_mach_run"] = max(mach)
+    s["max_mach_loading"] = max(mach[i] for i in rows)
     s["max_grain_speed_loading"] = max(m["max_particle_speed_m_s"][i] for i in rows)
     st = m["stage"]
     spin = [i for i, v in enumerate(st) if v == 2]

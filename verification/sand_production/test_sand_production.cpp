@@ -184,7 +184,7 @@ TEST(SandProduction, CoarseRunStaysBelowMachLimit) {
   const auto& r = coarse_run();
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::size_t begin1 = first_row_of_stage(r, 2), begin2 = first_row_of_stage(r, 3);
-  const auto& mach = r.m.at("fluid_max_mach");
+  const auto& mach = r.m.at("fluid_max_mach_steps");  // every step's, not the rows' alone
   double all = 0, loading = 0;
   for (std::size_t i = 0; i < mach.size(); ++i) all = std::max(all, mach[i]);
   for (std::size_t i = begin2; i < mach.size(); ++i) loading = std::max(loading, mach[i]);

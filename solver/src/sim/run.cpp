@@ -197,6 +197,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     }
     monitors = io::CsvSeries(dir + "/monitors.csv", first.names);
     monitors.row(first.values);
+    sim.row_written();
     vtk.write(sim, "");
     row_step = vtk_step = 0;
     book.last_good = first;
@@ -219,7 +220,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
   auto checked_write = [&](bool row_due, bool vtk_due) {
     MonitorRow row = sim.monitor_row();
     check_before_write(sim, scene, row, book.undefined);
-    if (row_due) monitors.row(row.values), row_step = sim.steps();
+    if (row_due) monitors.row(row.values), row_step = sim.steps(), sim.row_written();
     if (vtk_due) vtk.write(sim, ""), vtk_step = sim.steps();
     book.last_good = std::move(row);
     book.last_good_step = sim.steps();

@@ -139,6 +139,7 @@ void Simulation::fluid_phase() {
   const double before = mass_ledger_ ? ledger_mass() : 0.0;
   fluid_->step();
   fluid_changed();
+  steps_max_uu15_ = std::max(steps_max_uu15_, fluid_->step_health().max_uu15);
   if (mass_ledger_) stepped_mass_ = ledger_mass() - before;
   fluid_node_updates_ += double(fluid_->fluid_node_count());  // the geometry of this step
 }
@@ -251,7 +252,11 @@ MonitorRow Simulation::monitor_row() const {
     add("fluid_flux_x_kg_m2_s",
         j[0] / (double(fluid_->nx()) * double(fluid_->ny())) * u.density_scale() * u.velocity_scale());
     add("fluid_max_speed_m_s", u.velocity_to_si(m.max_speed));
-    add("fluid_max_mach", m.max_speed / std::sqrt(lbm::d2q9::cs2));  // Fluid::max_mach()
+    const double mach = m.max_speed / std::sqrt(lbm::d2q9::cs2);  // Fluid::max_mach()
+    add("fluid_max_mach", mach);
+    // The largest Mach number of the stored states since the last row, this one's included: the
+    // kernels' per-step max of 3/2 |u|² (Mach² = |u|²/c_s² = 2 · (3/2 |u|²)).
+    add("fluid_max_mach_steps", std::max(mach, std::sqrt(2.0 * steps_max_uu15_)));
   }
   if (dem_) {
     auto m = dem_->monitors();

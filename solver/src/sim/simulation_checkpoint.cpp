@@ -17,6 +17,7 @@ void Simulation::save(ArchiveWriter& w) const {
   w.value(last_max_speed_);
   w.value(last_relative_change_);
   w.value(fluid_check_interval_);
+  w.value(steps_max_uu15_);
   w.value(parts());
   if (fluid_) fluid_->save(w);
   if (dem_) dem_->save(w);
@@ -34,6 +35,7 @@ void Simulation::load(ArchiveReader& r) {
   r.value(last_max_speed_);
   r.value(last_relative_change_);
   r.value(fluid_check_interval_);
+  r.value(steps_max_uu15_);
   const auto parts = r.value<std::uint8_t>();
   if (parts != this->parts())
     throw CheckpointError("the checkpoint's parts (fluid, solids, coupling) are not the scene's");

@@ -19,7 +19,7 @@
 
 namespace lbdem::io {
 
-inline constexpr std::uint32_t kCheckpointFormat = 3;  // 2: the fluid's zones (Ladd's shell); 3: its wall links apart
+inline constexpr std::uint32_t kCheckpointFormat = 4;  // 2: the fluid's zones (Ladd's shell); 3: its wall links apart; 4: the rows' max Mach between them
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 struct CheckpointHeader {

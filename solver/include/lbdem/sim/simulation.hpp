@@ -100,6 +100,9 @@ class Simulation {
   double wall_stress_yy() const { return loading_->wall_stress_yy(); }
 
   MonitorRow monitor_row() const;
+  /// The row just built was written: what the rows gather between them starts anew
+  /// (fluid_max_mach_steps).
+  void row_written() { steps_max_uu15_ = 0; }
   /// Expected total steps when the stop is by time or steps (for the ETA), else 0.
   std::int64_t expected_steps() const;
 
@@ -158,6 +161,9 @@ class Simulation {
   // The fluid pass of the last monitor row (Fluid::moments), kept while the fluid is unchanged:
   // the rows of frozen stages read it once.
   mutable std::optional<lbm::Fluid::Moments> row_moments_;
+  // The largest 3/2 |u|² the kernels reduced (lattice/step_health.hpp) over the fluid steps since
+  // the last written row: its column holds the peaks that fall between sparse rows.
+  double steps_max_uu15_ = 0;
   /// Something changed the fluid's populations or geometry: the known figures are stale.
   void fluid_changed() {
     known_mass_.reset();
