@@ -208,23 +208,26 @@ TEST(CouplingMomentum, TwoStepForceAveragingRemovesThePeriodTwoGrowth) {
 }
 
 // ------------------------------------------------------------------------------------------
+/// A disc falls through a closed n × n box; stage "prepare" freezes the fluid for `frozen` s.
+json frozen_then_coupled(int n, double frozen, int steps) {
+  return {{"schema_version", 1},
+          {"name", "frozen_then_coupled"},
+          {"domain", {{"size", {n * 1e-4, n * 1e-4}}}},
+          {"fluid", fluid_box(n, 0.8, "trt", walls_all_round({0.0, 0.0}))},
+          {"solids",
+           {{"materials", {{"grain", material()}}},
+            {"particles", {{{"material", "grain"}, {"position", {24e-4, 30e-4}}, {"radius", 6e-4}}}},
+            {"gravity", {0.0, -0.05}},
+            {"substeps", 1}}},
+          {"loading",
+           {{{"name", "prepare"}, {"duration", frozen}, {"fluid", "frozen"}}, {{"name", "run"}, {"duration", 1.0}}}},
+          {"stop", {{"steps", steps}}}};
+}
+
 TEST(CouplingMomentum, FrozenStageRunsTheDemAloneThenRemapsWithoutImpulses) {
-  // A disc falls through a closed box; stage "prepare" freezes the fluid for 100 steps.
+  // The frozen stage lasts 100 steps.
   const int n = 48;
-  json j = {
-      {"schema_version", 1},
-      {"name", "frozen_then_coupled"},
-      {"domain", {{"size", {n * 1e-4, n * 1e-4}}}},
-      {"fluid", fluid_box(n, 0.8, "trt", walls_all_round({0.0, 0.0}))},
-      {"solids",
-       {{"materials", {{"grain", material()}}},
-        {"particles", {{{"material", "grain"}, {"position", {24e-4, 30e-4}}, {"radius", 6e-4}}}},
-        {"gravity", {0.0, -0.05}},
-        {"substeps", 1}}},
-      {"loading",
-       {{{"name", "prepare"}, {"duration", 0.1}, {"fluid", "frozen"}}, {{"name", "run"}, {"duration", 1.0}}}},
-      {"stop", {{"steps", 400}}}};
-  lbdem::Simulation sim(scene_of(j));
+  lbdem::Simulation sim(scene_of(frozen_then_coupled(n, 0.1, 400)));
   std::vector<double> before;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) before.push_back(sim.fluid()->population(x, y, 3));
@@ -255,20 +258,7 @@ TEST(CouplingMomentum, FrozenStageRunsTheDemAloneThenRemapsWithoutImpulses) {
 // (sim/simulation.cpp). Through a frozen stage, its remap and the coupled steps after it, every
 // row must still hold the fluid as it is (bitwise a fresh pass), and the ledger must close.
 TEST(CouplingMomentum, MonitorRowsReadTheFluidAsItIs) {
-  const int n = 48;
-  json j = {
-      {"schema_version", 1},
-      {"name", "rows_read_the_fluid"},
-      {"domain", {{"size", {n * 1e-4, n * 1e-4}}}},
-      {"fluid", fluid_box(n, 0.8, "trt", walls_all_round({0.0, 0.0}))},
-      {"solids",
-       {{"materials", {{"grain", material()}}},
-        {"particles", {{{"material", "grain"}, {"position", {24e-4, 30e-4}}, {"radius", 6e-4}}}},
-        {"gravity", {0.0, -0.05}},
-        {"substeps", 1}}},
-      {"loading",
-       {{{"name", "prepare"}, {"duration", 0.02}, {"fluid", "frozen"}}, {{"name", "run"}, {"duration", 1.0}}}},
-      {"stop", {{"steps", 300}}}};
+  const json j = frozen_then_coupled(48, 0.02, 300);
   lbdem::Simulation sim(scene_of(j));
   sim.keep_mass_ledger(true);
   const auto& fresh = *std::as_const(sim).fluid();  // const access keeps the row's pass
