@@ -93,6 +93,9 @@ void Coupler::map_links() {
   const bool batch = !exchange_.fused();
   if (batch) exchange_.velocity.resize(links.size());
   const auto n = static_cast<std::ptrdiff_t>(links.size());
+  // The lacking-link counts depend on the links, their owners and the discs' anchors only: while
+  // none changed, the fused exchange keeps the last step's (the sand scene: most steps).
+  lacking_kept_ = !batch && owners_known && lacking_counted_ && lacking_.anchors_hold(bodies_);
   if (!owners_known) {
     derive_owners_by_row(links);
     derive_runs(links);
@@ -112,9 +115,6 @@ void Coupler::map_links() {
       }
     }
   } else {
-    // The lacking-link counts depend on the links, their owners and the discs' anchors only:
-    // while none changed, the last step's hold (the sand scene: most steps).
-    lacking_kept_ = owners_known && lacking_counted_ && lacking_.anchors_hold(bodies_);
     ready_fused();
   }
 }
@@ -159,9 +159,10 @@ void Coupler::derive_owners_by_row(const std::vector<lbm::BoundaryLink>& links) 
 }
 
 void Coupler::derive_link_owners() {
-  // map()'s derivation with nothing known: every row derived again.
+  // map()'s derivation with nothing known: every row derived again, the lacking links counted.
   const std::vector<lbm::BoundaryLink>& links = fluid_.boundary_links();
   owners_version_ = kNoVersion;
+  lacking_kept_ = false;
   derive_owners_by_row(links);
   derive_runs(links);
   owners_version_ = fluid_.geometry_version();

@@ -18,93 +18,87 @@
 namespace lbdem::lbm {
 namespace {
 
-/// Σ over the fluid nodes of what `add(macro, r)` adds to r, by rows.
-template <class AddFn>
-std::array<double, 3> sum_fluid_nodes(const FluidState& state, int nx, int ny, AddFn&& add) {
+/// Folds the fluid nodes row by row: each row's accumulators start at zero and take
+/// `add(macro, r)` for its fluid nodes in x order (rows in parallel); the rows are then merged
+/// serially in y order by `merge(total, r)`. Deterministic for any thread count.
+template <std::size_t N, class AddFn, class MergeFn>
+std::array<double, N> fold_fluid_rows(const FluidState& state, int nx, int ny, AddFn&& add, MergeFn&& merge) {
   const Geometry& geo = state.geo;
   return state.visit([&](const auto& e) {
-    std::vector<std::array<double, 3>> rows(static_cast<std::size_t>(ny));
+    std::vector<std::array<double, N>> rows(static_cast<std::size_t>(ny));
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < ny; ++y) {
-      std::array<double, 3> r{0.0, 0.0, 0.0};
+      std::array<double, N> r{};
       for (int x = 0; x < nx; ++x)
         if (geo.fluid_like(x, y)) add(e.macro(x, y), r);
       rows[std::size_t(y)] = r;
     }
-    std::array<double, 3> total{0.0, 0.0, 0.0};
-    for (const auto& r : rows)
-      for (int k = 0; k < 3; ++k) total[k] += r[k];
+    std::array<double, N> total{};
+    for (const auto& r : rows) merge(total, r);
     return total;
   });
+}
+
+/// Σ over the fluid nodes of what `add(macro, r)` adds to r, by rows.
+template <std::size_t N, class AddFn>
+std::array<double, N> sum_fluid_nodes(const FluidState& state, int nx, int ny, AddFn&& add) {
+  return fold_fluid_rows<N>(state, nx, ny, add, [](std::array<double, N>& t, const std::array<double, N>& r) {
+    for (std::size_t k = 0; k < N; ++k) t[k] += r[k];
+  });
+}
+
+// The per-node terms the passes share, each in one place so that moments() adds what the
+// separate passes add.
+inline void add_mass(const Macro& m, double& drho, double& count) {
+  drho += m.rho - 1.0;  // Σ δρ first, then the node count: the O(1) part's round-off stays out
+  count += 1.0;
+}
+inline void add_momentum(const Macro& m, double& jx, double& jy) {
+  jx = std::fma(m.rho, m.ux, jx);  // one rounding, whatever the vectoriser does
+  jy = std::fma(m.rho, m.uy, jy);
+}
+inline double speed(const Macro& m) {
+  return std::sqrt(m.ux * m.ux + m.uy * m.uy);
 }
 
 }  // namespace
 
 double Fluid::total_mass() const {
-  // Σ δρ first, then add the node count: keeps the round-off of the O(1) part out of the sum.
-  const auto s =
-      sum_fluid_nodes(*impl_, params_.nx, params_.ny, [](const Macro& m, std::array<double, 3>& r) {
-        r[0] += m.rho - 1.0;
-        r[1] += 1.0;
-      });
+  const auto s = sum_fluid_nodes<2>(*impl_, params_.nx, params_.ny,
+                                    [](const Macro& m, std::array<double, 2>& r) { add_mass(m, r[0], r[1]); });
   return s[1] + s[0];
 }
 
 Vec Fluid::total_momentum() const {
-  const auto s =
-      sum_fluid_nodes(*impl_, params_.nx, params_.ny, [](const Macro& m, std::array<double, 3>& r) {
-        r[0] = std::fma(m.rho, m.ux, r[0]);  // one rounding, whatever the vectoriser does
-        r[1] = std::fma(m.rho, m.uy, r[1]);
-      });
+  const auto s = sum_fluid_nodes<2>(*impl_, params_.nx, params_.ny,
+                                    [](const Macro& m, std::array<double, 2>& r) { add_momentum(m, r[0], r[1]); });
   return {s[0], s[1]};
 }
 
 double Fluid::max_speed() const {
-  const Geometry& geo = impl_->geo;
-  const int nx = params_.nx, ny = params_.ny;
-  return impl_->visit([&](const auto& e) {
-    double vmax = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : vmax)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x)
-        if (geo.fluid_like(x, y)) {
-          const auto m = e.macro(x, y);
-          vmax = std::max(vmax, std::sqrt(m.ux * m.ux + m.uy * m.uy));
-        }
-    return vmax;
-  });
+  return fold_fluid_rows<1>(
+      *impl_, params_.nx, params_.ny, [](const Macro& m, std::array<double, 1>& r) { r[0] = std::max(r[0], speed(m)); },
+      [](std::array<double, 1>& t, const std::array<double, 1>& r) { t[0] = std::max(t[0], r[0]); })[0];
 }
 
 Fluid::Moments Fluid::moments() const {
-  const Geometry& geo = impl_->geo;
-  const int nx = params_.nx, ny = params_.ny;
-  return impl_->visit([&](const auto& e) {
-    // Per row: Σ(ρ − 1), the node count, Σρu_x, Σρu_y (the accumulators of total_mass and
-    // total_momentum, in their order), max |u| and finiteness; the rows combined serially.
-    std::vector<std::array<double, 4>> rows(static_cast<std::size_t>(ny));
-    double vmax = 0.0;
-    int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax) reduction(| : bad)
-    for (int y = 0; y < ny; ++y) {
-      std::array<double, 4> r{0.0, 0.0, 0.0, 0.0};
-      for (int x = 0; x < nx; ++x)
-        if (geo.fluid_like(x, y)) {
-          const auto m = e.macro(x, y);
-          r[0] += m.rho - 1.0;
-          r[1] += 1.0;
-          r[2] = std::fma(m.rho, m.ux, r[2]);
-          r[3] = std::fma(m.rho, m.uy, r[3]);
-          const double speed = std::sqrt(m.ux * m.ux + m.uy * m.uy);
-          vmax = std::max(vmax, speed);
-          bad |= int(!std::isfinite(m.rho) || !(m.rho > 0.0) || !std::isfinite(speed));
-        }
-      rows[std::size_t(y)] = r;
-    }
-    std::array<double, 4> total{0.0, 0.0, 0.0, 0.0};
-    for (const auto& r : rows)
-      for (int k = 0; k < 4; ++k) total[k] += r[k];
-    return Moments{total[1] + total[0], {total[2], total[3]}, vmax, bad == 0};
-  });
+  // One pass: Σ(ρ − 1), the node count, Σρu (the accumulators of total_mass and total_momentum,
+  // in their order), max |u| (max_speed's) and whether a node is not finite or has ρ ≤ 0.
+  const auto t = fold_fluid_rows<6>(
+      *impl_, params_.nx, params_.ny,
+      [](const Macro& m, std::array<double, 6>& r) {
+        add_mass(m, r[0], r[1]);
+        add_momentum(m, r[2], r[3]);
+        const double u = speed(m);
+        r[4] = std::max(r[4], u);
+        if (!std::isfinite(m.rho) || !(m.rho > 0.0) || !std::isfinite(u)) r[5] = 1.0;
+      },
+      [](std::array<double, 6>& t, const std::array<double, 6>& r) {
+        for (int k = 0; k < 4; ++k) t[k] += r[k];
+        t[4] = std::max(t[4], r[4]);
+        t[5] = std::max(t[5], r[5]);
+      });
+  return Moments{t[1] + t[0], {t[2], t[3]}, t[4], t[5] == 0.0};
 }
 
 double Fluid::max_mach() const {

@@ -89,7 +89,7 @@ void check_before_write(const Simulation& sim, const Scene& scene, const Monitor
                         const std::vector<std::uint8_t>& undefined) {
   // The row's own fluid pass (Simulation::monitor_row) flags the state; the full check then
   // names the node and throws.
-  if (sim.has_fluid() && row.fluid_flagged) sim.fluid()->check_health(sim.steps(), 2.0 * scene.fluid->mach_limit);
+  if (sim.has_fluid() && row.fluid_flagged) sim.fluid()->check_health(sim.steps(), sim.mach_bound());
   for (std::size_t i = 0; i < row.values.size(); ++i)
     if (!undefined[i] && !std::isfinite(row.values[i])) {
       std::ostringstream q;
@@ -187,7 +187,7 @@ int run_scene(const Scene& scene, const RunOptions& options) {
     book.undefined.resize(first.values.size());
     for (std::size_t i = 0; i < first.values.size(); ++i) book.undefined[i] = !std::isfinite(first.values[i]);
     try {  // the lattice at step 0 (a δt underflowing to 0 gives NaN there)
-      if (sim.has_fluid()) sim.fluid()->check_health(0, 2.0 * scene.fluid->mach_limit);
+      if (sim.has_fluid()) sim.fluid()->check_health(0, sim.mach_bound());
     } catch (const NumericalError& e) {
       io::write_json_atomically(
           dir + "/summary.json",

@@ -139,7 +139,7 @@ void Simulation::fluid_phase() {
   const double before = mass_ledger_ ? ledger_mass() : 0.0;
   fluid_->step();
   fluid_changed();
-  steps_max_uu15_ = std::max(steps_max_uu15_, fluid_->step_health().max_uu15);
+  steps_health_.merge(fluid_->step_health());
   if (mass_ledger_) stepped_mass_ = ledger_mass() - before;
   fluid_node_updates_ += double(fluid_->fluid_node_count());  // the geometry of this step
 }
@@ -153,13 +153,12 @@ void Simulation::dem_phase() {
 
 void Simulation::health_phase() {
   if (!fluid_ || loading_->fluid_frozen()) return;
-  // Runtime bound: twice the scene's Mach limit (the scene was admitted with the expected Mach
-  // below the limit; a flow that doubles it has left the validity domain). Every step: the
+  // Runtime bound (mach_bound). Every step: the
   // max |u|², min ρ and finiteness the kernels reduced while colliding (lattice/step_health.hpp),
   // and the full pass that names the node only when they flag the step (SPEC.md §6: a blow-up
   // stops the run at the step it leaves the bounds). Every fluid_check_interval_ steps the
   // full pass runs regardless, with the steady-state measure.
-  const double bound = 2.0 * scene_.fluid->mach_limit;
+  const double bound = mach_bound();
   if (steps_ % fluid_check_interval_ != 0) {
     fluid_->check_step_health(steps_, bound);
   } else {
@@ -237,7 +236,8 @@ MonitorRow Simulation::monitor_row() const {
     const auto& u = *derived_.units;
     if (!row_moments_) row_moments_ = fluid_->moments();  // one pass, kept while the fluid rests
     const auto& m = *row_moments_;  // the values total_mass() etc. would give
-    r.fluid_flagged = !m.finite || !(m.max_speed / std::sqrt(lbm::d2q9::cs2) <= 2.0 * scene_.fluid->mach_limit);
+    const double mach = m.max_speed / std::sqrt(lbm::d2q9::cs2);  // Fluid::max_mach()
+    r.fluid_flagged = !m.finite || !(mach <= mach_bound());
     add("fluid_mass_lattice", m.mass);
     // The step's mass ledger (simulation.hpp): the non-shell scheme's covers and uncovers move
     // mass by design (SPEC.md §1.4), so the row's mass is the last row's plus these two.
@@ -252,11 +252,10 @@ MonitorRow Simulation::monitor_row() const {
     add("fluid_flux_x_kg_m2_s",
         j[0] / (double(fluid_->nx()) * double(fluid_->ny())) * u.density_scale() * u.velocity_scale());
     add("fluid_max_speed_m_s", u.velocity_to_si(m.max_speed));
-    const double mach = m.max_speed / std::sqrt(lbm::d2q9::cs2);  // Fluid::max_mach()
     add("fluid_max_mach", mach);
-    // The largest Mach number of the stored states since the last row, this one's included: the
-    // kernels' per-step max of 3/2 |u|² (Mach² = |u|²/c_s² = 2 · (3/2 |u|²)).
-    add("fluid_max_mach_steps", std::max(mach, std::sqrt(2.0 * steps_max_uu15_)));
+    // The largest Mach number of the stored states since the last row, this one's included (the
+    // kernels' per-step reduction).
+    add("fluid_max_mach_steps", std::max(mach, steps_health_.max_mach()));
   }
   if (dem_) {
     auto m = dem_->monitors();

@@ -17,7 +17,7 @@ void Simulation::save(ArchiveWriter& w) const {
   w.value(last_max_speed_);
   w.value(last_relative_change_);
   w.value(fluid_check_interval_);
-  w.value(steps_max_uu15_);
+  w.value(steps_health_.max_uu15), w.value(steps_health_.min_rho), w.value(steps_health_.finite);
   w.value(parts());
   if (fluid_) fluid_->save(w);
   if (dem_) dem_->save(w);
@@ -35,7 +35,7 @@ void Simulation::load(ArchiveReader& r) {
   r.value(last_max_speed_);
   r.value(last_relative_change_);
   r.value(fluid_check_interval_);
-  r.value(steps_max_uu15_);
+  r.value(steps_health_.max_uu15), r.value(steps_health_.min_rho), r.value(steps_health_.finite);
   const auto parts = r.value<std::uint8_t>();
   if (parts != this->parts())
     throw CheckpointError("the checkpoint's parts (fluid, solids, coupling) are not the scene's");

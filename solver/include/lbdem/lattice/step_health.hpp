@@ -91,6 +91,8 @@ struct StepHealth {
   /// or a speed within 1 % of the bound c_s · mach_limit (the margin covers the rounding into
   /// the storage precision, from which check_health recomputes u). max_uu15 is never NaN
   /// unless a population is (then the sum is not finite); an infinite |u|² exceeds every bound.
+  /// The largest Mach number of the step's nodes: |u| / c_s with |u|² = max_uu15 / (3/2).
+  double max_mach() const { return std::sqrt(max_uu15 / 1.5 / d2q9::cs2); }
   bool may_fail(double mach_limit) const {
     const double u2 = max_uu15 / 1.5;
     const double bound = mach_limit * mach_limit * d2q9::cs2;

@@ -100,9 +100,12 @@ class Simulation {
   double wall_stress_yy() const { return loading_->wall_stress_yy(); }
 
   MonitorRow monitor_row() const;
+  /// The runtime Mach bound: twice the scene's fluid.mach_limit (the scene was admitted with its
+  /// expected Mach below the limit; a flow that doubles it has left the validity domain).
+  double mach_bound() const { return 2.0 * scene_.fluid->mach_limit; }
   /// The row just built was written: what the rows gather between them starts anew
   /// (fluid_max_mach_steps).
-  void row_written() { steps_max_uu15_ = 0; }
+  void row_written() { steps_health_ = {}; }
   /// Expected total steps when the stop is by time or steps (for the ETA), else 0.
   std::int64_t expected_steps() const;
 
@@ -161,9 +164,9 @@ class Simulation {
   // The fluid pass of the last monitor row (Fluid::moments), kept while the fluid is unchanged:
   // the rows of frozen stages read it once.
   mutable std::optional<lbm::Fluid::Moments> row_moments_;
-  // The largest 3/2 |u|² the kernels reduced (lattice/step_health.hpp) over the fluid steps since
-  // the last written row: its column holds the peaks that fall between sparse rows.
-  double steps_max_uu15_ = 0;
+  // The kernels' health reductions (lattice/step_health.hpp) merged over the fluid steps since the
+  // last written row: fluid_max_mach_steps holds the peaks that fall between sparse rows.
+  lbm::StepHealth steps_health_;
   /// Something changed the fluid's populations or geometry: the known figures are stale.
   void fluid_changed() {
     known_mass_.reset();
