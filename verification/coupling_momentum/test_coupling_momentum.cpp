@@ -293,7 +293,13 @@ TEST(CouplingMomentum, MonitorRowsReadTheFluidAsItIs) {
       event_steps += events;
     }
   }
+  EXPECT_GT(steps, 250);
   EXPECT_GT(event_steps, 10);
+  EXPECT_GT(fresh.max_speed(), 0.0);
+  EXPECT_EQ(stale, 0) << "rows that did not hold the fluid as it was";
+  EXPECT_EQ(wrong_split, 0) << "steps whose mapped mass does not follow the map's events";
+  results().expect("monitor rows: mass ledger |M_n - M_n-1 - mapped - stepped| / M, worst row", worst_ledger,
+                   "rows_ledger_closure");
   // Rows every 10 steps: fluid_max_mach_steps holds the largest Mach of the steps between them.
   lbdem::Simulation sparse(scene_of(j));
   const auto& sf = *std::as_const(sparse).fluid();
@@ -305,18 +311,15 @@ TEST(CouplingMomentum, MonitorRowsReadTheFluidAsItIs) {
     if (s % 10 != 0) continue;
     const auto row = std::as_const(sparse).monitor_row();
     sparse.row_written();
-    worst_max = std::max(worst_max, std::abs(column(row, "fluid_max_mach_steps") - between) / std::max(between, 1e-300));
-    EXPECT_GE(column(row, "fluid_max_mach_steps"), column(row, "fluid_max_mach"));
+    const double steps_max = column(row, "fluid_max_mach_steps");
+    worst_max = std::max(worst_max, std::abs(steps_max - between) / std::max(between, 1e-300));
+    EXPECT_GE(steps_max, column(row, "fluid_max_mach"));
     between = 0;
     ++rows;
   }
   EXPECT_EQ(rows, 25);
-  EXPECT_LT(worst_max, 1e-12) << "fluid_max_mach_steps against the largest max_mach() between the rows";
-  EXPECT_EQ(wrong_split, 0) << "steps whose mapped mass does not follow the map's events";
-  EXPECT_GT(steps, 250);
-  EXPECT_GT(fresh.max_speed(), 0.0);
-  EXPECT_EQ(stale, 0) << "rows that did not hold the fluid as it was";
-  EXPECT_LT(worst_ledger, 1e-13) << "M_n - M_n-1 - mapped - stepped, relative";
+  results().expect("rows every 10 steps: |fluid_max_mach_steps - max of max_mach() between| / max, worst row",
+                   worst_max, "rows_max_mach_steps");
 }
 
 // ------------------------------------------------------------------------------------------
