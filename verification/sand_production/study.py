@@ -19,8 +19,9 @@ sand_full_small_dt.json (2.5e-5 s at full resolution: the lattice sound speed fo
 bond-failure bursts, reference-data/sand_production/findings.md section 3); `divN` divides it
 by N (e.g. div2: tau' = 1/2 + (tau - 1/2)/2); `both` runs each run with small and paper. The
 default is div32 with MRT (coarse: 2e-5 s, tau = 0.50390625, where lbdem check's stability map
-admits Mach 0.12): the smallest divisor measured to hold every coarse run below Mach 0.1 through
-the bursts (0.051-0.070, findings.md session 13; div4 reached 0.35-0.6, div24 0.116), with
+admits Mach 0.12): measured to hold every coarse run below Mach 0.1 through the bursts
+(0.047-0.096 over the seven runs, findings.md session 13; from the same preparation div4 reached
+0.35-0.6; div24 peaked at 0.116 from session 12's 111 Pa preparation, not run since), with
 coupling.force_averaging 2 (the mean of two steps' fluid force; --force-averaging): near
 tau = 1/2 the period-2 force mode of coupling/coupler.hpp grows in the closing pores
 (findings.md session 5). The scene's mach_limit is raised to --mach-limit (default 0.3, so the

@@ -3,9 +3,9 @@
 // (three bond strengths at dp/dx = 2.86 Pa/m; 0.286 and 0.572 Pa/m for 0.0078 N and 0.078 N) on
 // the coarse scene at δt/32 with MRT (τ = 0.5039: the paper's δx/δt cannot hold Mach 0.1 through
 // the bond failure bursts, reference-data/sand_production/findings.md §3; δt/32 holds them at
-// 0.05-0.07, findings.md session 13) with force_averaging 2 (the period-2 force mode near τ = ½,
-// findings.md session 5), in parallel, draws Figs. 10-13 and
-// evaluates the findings. Asserted: every run gets through the preparation into the loading and
+// 0.047-0.096 over the seven runs, findings.md session 13) with force_averaging 2 (the period-2
+// force mode near τ = ½, findings.md session 5), in parallel, draws Figs. 10-13 and evaluates the
+// findings. Asserted: every run gets through the preparation into the loading and
 // the report holds each finding. Whether a run reaches the study's strain or stops on the
 // runtime Mach bound (exit 3) is reported, as are the findings themselves — the paper's claims,
 // met or not (informative rows with the measured figures), never tuned to pass.
