@@ -180,6 +180,43 @@ TEST(SandProduction, CoarseSpinUpSettlesTheFlux) {
                            "mass_drift_per_1000");
 }
 
+// The spin-up samples its flux every flux_sample_interval (default flux_window / 200), not
+// every step (a sample is a lattice pass: 30 % of a held step at the full resolution). Against the
+// plain path, the same run sampling every step: the sampled end comes within one interval of the
+// every-step end, at a flux within the settling tolerance of the every-step end's.
+TEST(SandProduction, CoarseSpinUpSampledFluxEndsAsTheEveryStepCheck) {
+  const auto& r = coarse_run();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::size_t end = first_row_of_stage(r, 3);
+  ASSERT_LT(end, r.m.at("stage").size()) << "the spin-up never ended";
+  const double dt = r.scene["fluid"]["dt"].get<double>();
+  const double h = r.scene["loading"][2]["flux_sample_interval"].get<double>();
+  ASSERT_GT(h, 2.0 * dt) << "the default interval must span several steps for the comparison to mean anything";
+  const std::string out = Results::results_dir() + "/sand_production/coarse_flux_every_step";
+  fs::remove_all(out);
+  char every[32], stop[32];
+  std::snprintf(every, sizeof every, "%.9g", 0.5 * dt);
+  std::snprintf(stop, sizeof stop, "%.9g", r.m.at("time_s")[end] + 2.0 * h);
+  const auto c = lbdem::verify::run_lbdem(
+      "run '" + lbdem::verify::case_scene("sand_production", "sand_coarse") + "' --out '" + out +
+      "' --no-progress --threads 2 --no-vtk --set /output/monitor_interval=0 --set /output/fluid=false" +
+      " --set /loading/2/flux_sample_interval=" + every + " --set /stop/time=" + stop);
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  CoarseRun e;
+  e.m = lbdem::verify::read_csv_named(out + "/monitors.csv");
+  const std::size_t end_e = first_row_of_stage(e, 3);
+  ASSERT_LT(end_e, e.m.at("stage").size()) << "the every-step spin-up had not ended at the stop time";
+  const double delay = (r.m.at("time_s")[end] - e.m.at("time_s")[end_e]) / h;
+  results().expect("spin-up end: |sampled - every-step end time|, in sample intervals", std::abs(delay),
+                   "spin_up_sampled_delay");
+  results().inform("spin-up end: sampled minus every-step end time", delay, "sample intervals");
+  const auto& q = r.m.at("fluid_flux_x_kg_m2_s");
+  const auto& qe = e.m.at("fluid_flux_x_kg_m2_s");
+  results().expect("spin-up end: |q_sampled - q_every_step| / |q_every_step|",
+                   std::abs(q[end] - qe[end_e]) / std::abs(qe[end_e]), "spin_up_flux_settled");
+  results().inform("spin-up: flux sample interval", h / dt, "steps");
+}
+
 TEST(SandProduction, CoarseRunStaysBelowMachLimit) {
   const auto& r = coarse_run();
   ASSERT_EQ(r.exit_code, 0) << r.output;

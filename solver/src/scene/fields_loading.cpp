@@ -66,6 +66,9 @@ const FieldTable<LoadingStage>& stage() {
            "end when the flux Σρu_x/(nx ny) has stayed within tol × its current value ..."),
        field<&LoadingStage::flux_window>("flux_window", P::Default, kNonNegative, "s", "",
                                          "... over the last flux_window (required with flux_tolerance)"),
+       field<&LoadingStage::flux_sample_interval>(
+           "flux_sample_interval", P::Default, kNonNegative, "s", "",
+           "... sampled every flux_sample_interval of the stage (0 = flux_window / 200)"),
        field<&LoadingStage::max_duration>("max_duration", P::Default, kNonNegative, "s", "",
                                           "exit 3 if the stage has not ended by then; 0 = no limit"),
        field<&LoadingStage::local_damping>("local_damping", P::Default, Range{0.0, 1.0, false, true}, "",

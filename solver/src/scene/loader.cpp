@@ -181,6 +181,11 @@ LoadingStage read_stage(JsonObject o, const SolidsScene* solids, bool has_fluid)
     o.fail("flux_window", "flux_tolerance needs a window: flux_window > 0");
   if (!st.flux_tolerance && st.flux_window > 0.0)
     o.fail("flux_window", "flux_window without flux_tolerance has no meaning");
+  if (!st.flux_tolerance && st.flux_sample_interval > 0.0)
+    o.fail("flux_sample_interval", "flux_sample_interval without flux_tolerance has no meaning");
+  if (st.flux_tolerance && st.flux_sample_interval > st.flux_window)
+    o.fail("flux_sample_interval", "a sample interval longer than flux_window leaves the window without a sample");
+  if (st.flux_tolerance && st.flux_sample_interval == 0.0) st.flux_sample_interval = st.flux_window / 200.0;
   o.finish();
   return st;
 }

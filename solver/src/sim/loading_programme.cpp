@@ -118,7 +118,7 @@ bool LoadingProgramme::end_condition_holds(double time, double dt) {
       settled_since_ = -1;
     }
   }
-  if (st.flux_tolerance && flux_settled(time)) done = true;
+  if (st.flux_tolerance && flux_sampled(time, dt) && flux_settled(time)) done = true;
   return done;
 }
 
@@ -148,6 +148,15 @@ bool LoadingProgramme::equilibrium_holds() const {
       !(m.mean_contact_force > 0 && m.mean_unbalanced_force <= *st.unbalanced_ratio * m.mean_contact_force))
     return false;
   return true;
+}
+
+// A flux sample is due when this step's time has entered the next flux_sample_interval of the
+// stage since the previous step's (stage time 0 is sampled). Derived from the time alone, so a
+// restart samples where the uninterrupted run does.
+bool LoadingProgramme::flux_sampled(double time, double dt) const {
+  const double h = stages_[stage_].flux_sample_interval;
+  const double t = time - stage_start_ + 0.5 * dt;
+  return t < dt || std::floor(t / h) > std::floor((t - dt) / h);
 }
 
 // The flux has stayed within tolerance × |q(t)| of q(t) over the last flux_window (and the stage

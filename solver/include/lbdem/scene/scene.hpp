@@ -204,6 +204,10 @@ struct LoadingStage {
   /// current value over the last flux_window seconds (the settled flow of a spin-up).
   std::optional<double> flux_tolerance;
   double flux_window = 0.0;  // [s]
+  /// The flux is sampled every flux_sample_interval seconds of the stage (0: flux_window / 200,
+  /// so the end is decided to 0.5 % of the window), not every step: a sample is a pass over
+  /// the lattice, 30 % of a held step at the paper's resolution (findings.md session 13).
+  double flux_sample_interval = 0.0;  // [s]
   /// "excavate": at the start of the stage every disc whose centre lies inside the circle
   /// |x − c| < R is deleted with its contacts and bonds (the cavity cut into the consolidated,
   /// bonded sample: issue 10; sim/loading_programme.hpp).

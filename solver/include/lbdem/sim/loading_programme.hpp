@@ -71,6 +71,7 @@ class LoadingProgramme {
   void end(double time);
   bool end_condition_holds(double time, double dt);
   bool equilibrium_holds() const;
+  bool flux_sampled(double time, double dt) const;
   bool flux_settled(double time);
   void take_reference_geometry();
   std::optional<double> wall_span(const std::vector<int>& walls, int axis) const;
