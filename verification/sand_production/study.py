@@ -31,6 +31,12 @@ reported against finding 6's 0.1, not cut short.
 Usage: study.py [--resolution coarse|medium|full] [--dt div32|small|paper|divN|both] [--jobs 2]
                 [--force-averaging 1|2] [--collision bgk|trt|mrt]
                 [--strain 0.03] [--out DIR] [--lbdem PATH] [--runs ID,...]
+                [--threads 1] [--monitor-interval 0] [--seeds N] [--jitter 1e-4]
+
+Seeds (--seeds N): every run again for seeds 1..N through ci/ensemble.py, the biaxial ensembles'
+driver, with every radius shrunk by up to --jitter (seeds.py). Finding 5 is then decided on the
+flow-rate spread within each seed (the same sample at the three flow rates), against its
+seed-to-seed scatter; findings 1, 2 and 4 are reported per seed and on the seed means.
 """
 import argparse
 import concurrent.futures as cf
@@ -43,6 +49,8 @@ import subprocess
 import sys
 import threading
 import time
+
+import seeds
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -141,8 +149,8 @@ def summarise(m):
     return s
 
 
-def launch(lbdem, scene, out, sets, log):
-    cmd = ["nice", "-n", "5", lbdem, "run", scene, "--out", out, "--overwrite", "--threads", "1",
+def launch(lbdem, scene, out, sets, log, threads=1):
+    cmd = ["nice", "-n", "5", lbdem, "run", scene, "--out", out, "--overwrite", "--threads", str(threads),
            "--no-progress"]
     for k in sets:
         cmd += ["--set", k]
@@ -151,7 +159,7 @@ def launch(lbdem, scene, out, sets, log):
         f.flush()
         t0 = time.time()
         rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT,
-                             env=dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE"))
+                             env=dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="PASSIVE"))
     return rc, time.time() - t0
 
 
@@ -452,6 +460,24 @@ def markdown(report):
             met = {True: "met", False: "**not met**", None: "not evaluated"}[v.get("met")]
             detail = json.dumps({a: b for a, b in v.items() if a != "met"})
             lines.append(f"| {k} | {met} | {detail[:600]} |")
+    for mode, f in report.get("seed_findings", {}).items():
+        lines += ["", f"## Findings over the seeds {f.get('seeds')}, {mode} dt (seeds.py)", "",
+                  "| run | seeds finished | first break eps (seed mean) | breaks @0.024 (mean) | produced @0.024 (mean) | max Mach |",
+                  "|---|---|---|---|---|---|"]
+        for rid, runs in report.get("seed_runs", {}).items():
+            done = [e for e in runs if e.get("summary")]
+            def avg(key):
+                v = [e["summary"].get(key) for e in done if e["summary"].get(key) is not None]
+                return f"{sum(v) / len(v):.4g}" if v else "–"
+            mach = [e["summary"].get("max_mach_run") for e in done if e["summary"].get("max_mach_run") is not None]
+            lines.append(f"| {rid} | {len(done)}/{len(runs)} | {avg('first_break_strain')} | {avg('breaks_at_0.024')} | "
+                         f"{avg('produced_at_0.024')} | {max(mach) if mach else '–'} |")
+        lines += ["", "| finding | met | detail |", "|---|---|---|"]
+        for k, v in f.items():
+            if k == "seeds":
+                continue
+            met = {True: "met", False: "**not met**", None: "not evaluated"}[v.get("met")]
+            lines.append(f"| {k} | {met} | {json.dumps({a: b for a, b in v.items() if a != 'met'})[:900]} |")
     lines += ["", "Figures: " + ", ".join(os.path.basename(x) for x in report["figures"])]
     return "\n".join(lines) + "\n"
 
@@ -473,6 +499,19 @@ def main():
                     "Mach number near tau = 1/2 (lbdem check's stability map), which a small --dt needs")
     ap.add_argument("--vtk-strain", type=float, default=0.003, help="VTK snapshots every this much strain")
     ap.add_argument("--runs", default="", help="comma-separated run ids (default: all)")
+    ap.add_argument("--seeds", type=int, default=0,
+                    help="also run every run for seeds 1..N through ci/ensemble.py (seeds.py: the statistical "
+                    "findings 1, 2, 4 and 5 over the seeds; default 0: the unperturbed crystal alone)")
+    ap.add_argument("--jitter", type=float, default=1e-4,
+                    help="radius_jitter of the seed runs (every radius shrunk by up to this fraction, drawn "
+                    "from /seed; default 1e-4, the seed check of study_coarse.md)")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="OpenMP threads of each run (default 1: runs side by side, --jobs of them, use the "
+                    "cores better than threads within a run; the full resolution on 2 cores: --jobs 1 --threads 2)")
+    ap.add_argument("--monitor-interval", type=float, default=0.0,
+                    help="/output/monitor_interval of every run in s (default 0: a row every step, as the "
+                    "fast tier; the full resolution: 1e-3, since a row is a lattice pass; the fluid_max_mach_steps "
+                    "column keeps every step's peak either way)")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "sand_study"))
     ap.add_argument("--lbdem", default=os.path.join(ROOT, "build", "solver", "lbdem"))
     ap.add_argument("--analyse-only", action="store_true",
@@ -509,7 +548,7 @@ def main():
                 continue
             sets = [f"bonds.normal_strength={s}", f"bonds.shear_strength={s}", f"fluid.pressure_gradient=[{g},0]",
                     f"/loading/{LOADING_STAGE}/axial_strain={a.strain}", f"fluid.mach_limit={a.mach_limit}",
-                    f"fluid.dt={dt!r}", f"fluid.tau={tau!r}", "/output/monitor_interval=0",
+                    f"fluid.dt={dt!r}", f"fluid.tau={tau!r}", f"/output/monitor_interval={a.monitor_interval!r}",
                     f"coupling.force_averaging={a.force_averaging}",
                     f"/output/vtk_interval={a.vtk_strain / strain_rate!r}"]
             if a.collision:
@@ -535,7 +574,7 @@ def main():
             except (OSError, ValueError):
                 pass
         else:
-            rc, wall = launch(a.lbdem, scene_path, t["out"], t["sets"], t["out"] + ".log")
+            rc, wall = launch(a.lbdem, scene_path, t["out"], t["sets"], t["out"] + ".log", a.threads)
         t["exit_code"], t["wall_s"] = rc, wall
         mon = os.path.join(t["out"], "monitors.csv")
         if os.path.exists(mon) and rc is not None:
@@ -550,6 +589,10 @@ def main():
     with cf.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as ex:
         results = list(ex.map(one, todo))
     stop.set()
+    seeds_out = os.path.join(a.out, "seeds")
+    if a.seeds > 0 and not a.analyse_only:
+        seeds.run(todo, scene_path, seeds_out, a.seeds, a.jitter, a.jobs, a.lbdem)
+    seed_runs = seeds.load(todo, seeds_out, sys.modules[__name__]) if a.seeds > 0 or a.analyse_only else {}
     report = {"resolution": a.resolution, "scene": os.path.relpath(scene_path, ROOT), "strain": a.strain,
               "strengths": strengths, "gradients": gradients, "jobs": a.jobs, "command": " ".join(sys.argv),
               "load_before": round(load_before, 2), "load_after": round(os.getloadavg()[0], 2),
@@ -557,6 +600,17 @@ def main():
               "runs": [{k: v for k, v in r.items() if k != "m"} for r in results]}
     for mode in modes:
         report["findings"][mode] = findings(results, strengths, gradients, mode)
+        mode_todo = [t for t in todo if t["dt"] == mode]
+        if any(t["id"] in seed_runs for t in mode_todo):
+            report["seed_findings"] = report.get("seed_findings", {})
+            report["seed_findings"][mode] = seeds.findings(mode_todo, seed_runs, strengths, gradients,
+                                                           sys.modules[__name__])
+            report["seed_runs"] = {rid: [{k: v for k, v in e.items() if k != "m"} for e in runs]
+                                   for rid, runs in seed_runs.items()}
+            try:
+                report["figures"].append(seeds.figure(mode_todo, seeds_out, strengths, gradients, mode, a.out))
+            except Exception as e:
+                print(f"seed figure ({mode}) failed: {e}", flush=True)
         try:
             report["figures"] += figures(results, strengths, gradients, mode, a.out)
         except Exception as e:  # a figure must not lose the findings
