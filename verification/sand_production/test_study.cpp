@@ -5,8 +5,9 @@
 // the bond failure bursts, reference-data/sand_production/findings.md §3; δt/32 holds them at
 // 0.047-0.096 over the seven runs, findings.md session 13) with force_averaging 2 (the period-2
 // force mode near τ = ½, findings.md session 5), in parallel, draws Figs. 10-13 and evaluates the
-// findings. Asserted: every run gets through the preparation into the loading and
-// the report holds each finding. Whether a run reaches the study's strain or stops on the
+// findings, and runs the seven again for three jittered seeds through ci/ensemble.py (seeds.py:
+// findings 1, 2, 4 and 5 over the seeds). Asserted: every run gets through the preparation into
+// the loading and the report holds each finding and the seed ensemble's. Whether a run reaches the study's strain or stops on the
 // runtime Mach bound (exit 3) is reported, as are the findings themselves — the paper's claims,
 // met or not (informative rows with the measured figures), never tuned to pass.
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
   const std::string out = Results::results_dir() + "/sand_production_study/coarse";
   const std::string cmd = "/usr/bin/python3 " + root +
                           "/verification/sand_production/study.py --resolution coarse" +
-                          " --dt div32 --collision mrt --force-averaging 2 --jobs 2 --out " + out + " --lbdem " + binary +
+                          " --dt div32 --collision mrt --force-averaging 2 --jobs 2 --seeds 3 --out " + out + " --lbdem " + binary +
                           " > " + out + ".log 2>&1";
   std::system(("mkdir -p " + Results::results_dir() + "/sand_production_study").c_str());
   const int rc = std::system(cmd.c_str());
@@ -57,6 +58,18 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
       res.inform("finding " + name + " (" + mode + " dt): 1 met, 0 not met, nan not evaluated", met, "",
                  f.dump().substr(0, 400));
     }
+  // The statistical findings over the seed ensemble (seeds.py: three jittered samples, each run at
+  // every strength and flow rate through ci/ensemble.py).
+  if (report.contains("seed_findings"))
+    for (const auto& [mode, findings] : report["seed_findings"].items())
+      for (const auto& [name, f] : findings.items()) {
+        if (!f.is_object()) continue;
+        const double met = f["met"].is_boolean() ? (f["met"].get<bool>() ? 1.0 : 0.0) : NAN;
+        res.inform("seed finding " + name + " (" + mode + " dt): 1 met, 0 not met, nan not evaluated", met, "",
+                   f.dump().substr(0, 600));
+      }
+  res.record("seed ensemble evaluated", report.contains("seed_findings") ? 1 : 0, 1, "all",
+             report.contains("seed_findings"));
   res.inform(
       "study wall time (2 jobs)", report["wall_time_s"].get<double>(), "s",
       "load average before " + report["load_before"].dump() + ", after " + report["load_after"].dump());
