@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -365,6 +366,34 @@ TEST(CouplingSchemes, FluidSnapshotShowsTheBodies) {
         expected += scheme == "ladd_shell" ? f->zone(x, y) == 1 : f->is_solid(x, y);
       }
     EXPECT_EQ(other, 0) << scheme;
+    // The streamed fields (a row at a time, io::LatticeRowField) against the whole-lattice
+    // fields (Fluid::fields), converted to SI, the rest state where a node has none.
+    {
+      std::vector<double> rho, ux, uy;
+      f->fields(rho, ux, uy);
+      const auto& units = *sim.derived().units;
+      const auto density = lbdem::verify::read_vtk_array(vti, "density_kg_m3");
+      const auto pressure = lbdem::verify::read_vtk_array(vti, "pressure_gauge_Pa");
+      const auto velocity = lbdem::verify::read_vtk_array(vti, "velocity_m_s");
+      ASSERT_EQ(density.size(), rho.size()) << scheme;
+      ASSERT_EQ(velocity.size(), 3 * rho.size()) << scheme;
+      double worst = 0.0;
+      auto against = [&](double written, double value) {
+        const double v = double(float(value));
+        worst = std::max(worst, std::abs(written - v) / std::max(std::abs(v), 1e-30));
+      };
+      for (std::size_t k = 0; k < rho.size(); ++k) {
+        const bool rest = !std::isfinite(rho[k] + ux[k] + uy[k]);
+        const double r0 = rest ? 1.0 : rho[k];
+        against(density[k], units.density_to_si(r0));
+        if (!rest) against(pressure[k], units.pressure_to_si((r0 - 1.0) / 3.0));
+        against(velocity[3 * k], rest ? 0.0 : units.velocity_to_si(ux[k]));
+        against(velocity[3 * k + 1], rest ? 0.0 : units.velocity_to_si(uy[k]));
+        EXPECT_EQ(velocity[3 * k + 2], 0.0);
+      }
+      results().expect("snapshot (" + scheme + "): streamed fields against Fluid::fields, max relative", worst,
+                       "snapshot_fields_text");
+    }
     if (scheme == "psm") {
       EXPECT_EQ(disc, 0) << "psm's disc owns no node";
       double sum = 0.0;

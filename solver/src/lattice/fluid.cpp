@@ -85,23 +85,28 @@ void Fluid::fields(std::vector<double>& rho, std::vector<double>& ux, std::vecto
   rho.resize(n);
   ux.resize(n);
   uy.resize(n);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < ny; ++y) {
+    const std::size_t k = static_cast<std::size_t>(nx) * y;
+    fields_row(y, rho.data() + k, ux.data() + k, uy.data() + k);
+  }
+}
+
+void Fluid::fields_row(int y, double* rho, double* ux, double* uy) const {
   const Geometry& geo = impl_->geo;
   impl_->visit([&](const auto& e) {
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const std::size_t k = static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * y;
-        if (geo.flag(x, y) == kSolid) {
-          rho[k] = std::numeric_limits<double>::quiet_NaN();
-          ux[k] = geo.solid_velocity[geo.id(x, y)][0];
-          uy[k] = geo.solid_velocity[geo.id(x, y)][1];
-        } else {
-          const auto m = e.macro(x, y);
-          rho[k] = m.rho;
-          ux[k] = m.ux;
-          uy[k] = m.uy;
-        }
+    for (int x = 0; x < params_.nx; ++x) {
+      if (geo.flag(x, y) == kSolid) {
+        rho[x] = std::numeric_limits<double>::quiet_NaN();
+        ux[x] = geo.solid_velocity[geo.id(x, y)][0];
+        uy[x] = geo.solid_velocity[geo.id(x, y)][1];
+      } else {
+        const auto m = e.macro(x, y);
+        rho[x] = m.rho;
+        ux[x] = m.ux;
+        uy[x] = m.uy;
       }
+    }
   });
 }
 

@@ -1,6 +1,7 @@
 // VTK snapshots of a Simulation (sim/vtk_snapshots.hpp).
 #include "lbdem/sim/vtk_snapshots.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,39 +22,54 @@ void VtkWriter::write(const Simulation& sim, const std::string& tag) {
   if (sim.has_fluid() && scene_.output.write_fluid) {
     const auto& f = *sim.fluid();
     const auto& u = *sim.derived().units;
-    std::vector<double> rho, ux, uy;
-    f.fields(rho, ux, uy);
-    io::LatticeField density{"density_kg_m3", 1, {}}, pressure{"pressure_gauge_Pa", 1, {}},
-        velocity{"velocity_m_s", 2, {}};
-    density.values.resize(rho.size());
-    pressure.values.resize(rho.size());
-    velocity.values.resize(2 * rho.size());
-    for (std::size_t i = 0; i < rho.size(); ++i) {
+    const int nx = f.nx();
+    // Streamed a row at a time (io::LatticeRowField): the snapshot holds one row of the fields,
+    // not the lattice's (at the paper's resolution the whole-field form took the peak memory
+    // from 1.49x to about 2.3x the populations, findings.md session 14).
+    std::vector<double> rho(static_cast<std::size_t>(nx)), ux(rho), uy(rho);
+    auto macros = [&](int y) {
+      f.fields_row(y, rho.data(), ux.data(), uy.data());
       // Nodes inside a body have no macroscopic state (their populations are not fluid): the
       // rest state (ρ0, zero gauge pressure and velocity), never NaN. The fluid nodes were
       // checked finite before this write.
-      if (!std::isfinite(rho[i] + ux[i] + uy[i])) rho[i] = 1.0, ux[i] = uy[i] = 0.0;
-      density.values[i] = float(u.density_to_si(rho[i]));
-      pressure.values[i] = float(u.pressure_to_si((rho[i] - 1.0) / 3.0));  // eq. (8), gauge
-      velocity.values[2 * i] = float(u.velocity_to_si(ux[i]));
-      velocity.values[2 * i + 1] = float(u.velocity_to_si(uy[i]));
-    }
-    std::vector<io::LatticeField> fields{density, pressure, velocity};
+      for (int x = 0; x < nx; ++x)
+        if (!std::isfinite(rho[x] + ux[x] + uy[x])) rho[x] = 1.0, ux[x] = uy[x] = 0.0;
+    };
+    std::vector<io::LatticeRowField> fields{
+        {"density_kg_m3", 1,
+         [&](int y, float* out) {
+           macros(y);
+           for (int x = 0; x < nx; ++x) out[x] = float(u.density_to_si(rho[x]));
+         }},
+        {"pressure_gauge_Pa", 1,
+         [&](int y, float* out) {
+           macros(y);
+           for (int x = 0; x < nx; ++x) out[x] = float(u.pressure_to_si((rho[x] - 1.0) / 3.0));  // eq. (8), gauge
+         }},
+        {"velocity_m_s", 2, [&](int y, float* out) {
+           macros(y);
+           for (int x = 0; x < nx; ++x) {
+             out[2 * x] = float(u.velocity_to_si(ux[x]));
+             out[2 * x + 1] = float(u.velocity_to_si(uy[x]));
+           }
+         }}};
+    std::vector<float> solid_fraction;
     if (const auto* c = sim.coupler()) {
       // Where the bodies are: the owning body per node (-1: open fluid), so that ParaView
       // shows the discs whether their nodes are solid (bounce-back) or keep their interior
       // fluid (ladd_shell, whose fluid fields run through the discs); with psm the solid
       // fraction ε of the partially saturated nodes as well.
-      io::LatticeField body{"body", 1, std::vector<float>(rho.size())};
-      for (int y = 0; y < f.ny(); ++y)
-        for (int x = 0; x < f.nx(); ++x)
-          body.values[std::size_t(x) + std::size_t(f.nx()) * std::size_t(y)] = float(c->node_owner(x, y));
-      fields.push_back(std::move(body));
+      fields.push_back({"body", 1, [c, nx](int y, float* out) {
+                          for (int x = 0; x < nx; ++x) out[x] = float(c->node_owner(x, y));
+                        }});
       const auto& partial = c->partial_saturation();
       if (!partial.node.empty()) {
-        io::LatticeField eps{"solid_fraction", 1, std::vector<float>(rho.size(), 0.0f)};
-        for (std::size_t k = 0; k < partial.node.size(); ++k) eps.values[partial.node[k]] = float(partial.solid_fraction[k]);
-        fields.push_back(std::move(eps));
+        solid_fraction.assign(std::size_t(nx) * std::size_t(f.ny()), 0.0f);
+        for (std::size_t k = 0; k < partial.node.size(); ++k)
+          solid_fraction[partial.node[k]] = float(partial.solid_fraction[k]);
+        fields.push_back({"solid_fraction", 1, [&solid_fraction, nx](int y, float* out) {
+                            std::copy_n(solid_fraction.begin() + std::ptrdiff_t(nx) * y, nx, out);
+                          }});
       }
     }
     const std::string file = std::string("fluid_") + name + ".vti";

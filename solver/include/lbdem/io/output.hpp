@@ -4,6 +4,7 @@
 // readable by ParaView: VTI for lattice fields, VTP for discs and bonds, PVD as the time index.
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,8 @@ class IoError : public std::runtime_error {
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomically(const std::string& path, const std::string& text);
+/// The same with the text streamed by `write(out)` (large files: no copy of the whole text).
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 void write_json_atomically(const std::string& path, const nlohmann::json& j);
 
 /// A CSV time series that grows row by row; each row is flushed, and the header states units.
@@ -55,8 +58,19 @@ struct LatticeField {
   std::vector<float> values;  // x fastest, then y; components interleaved
 };
 
+/// A field on the lattice produced a row at a time: row(y, out) writes the nx × components values
+/// of row y to out (components interleaved). The writer never holds more than a row of it.
+struct LatticeRowField {
+  std::string name;
+  int components = 1;
+  std::function<void(int y, float* out)> row;
+};
+
 /// ImageData (.vti) with cell spacing dx and origin at the first node centre.
 void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields);
+/// The same file, streamed row by row: at the paper's resolution the text of a snapshot is about
+/// 120 MB, which the whole-text form held twice (its buffer and the string), beside the fields.
+void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeRowField>& fields);
 
 struct PointField {
   std::string name;

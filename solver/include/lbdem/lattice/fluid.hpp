@@ -82,6 +82,8 @@ class Fluid {
   Vec velocity(int x, int y) const;
   /// Whole fields, row-major (index x + nx·y), resized as needed.
   void fields(std::vector<double>& rho, std::vector<double>& ux, std::vector<double>& uy) const;
+  /// Row y of the same fields, nx values each (ρ NaN and the solid velocity at solid nodes).
+  void fields_row(int y, double* rho, double* ux, double* uy) const;
   /// Stored post-collision population f̃_i (full value, not the deviation).
   double population(int x, int y, int i) const;
   void set_population(int x, int y, int i, double f);
