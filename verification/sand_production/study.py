@@ -305,9 +305,17 @@ def findings(results, strengths, gradients, dt_mode):
                                               else "mass_change_per_1000_loading")
     mass = {r["id"]: {"spin_up": mass_of(r["summary"], "spin_up"), "loading": mass_of(r["summary"], "loading"),
                       "ledger": "mass_stepped_per_1000_loading" in r["summary"]} for r in R.values()}
+    # Without the ledger (rows at an interval: `lbdem run` keeps it only with a row every step,
+    # its figures being per step) the loading's change is the mapping's covers and uncovers as
+    # well, which move mass by design: not a conservation figure, so not evaluated.
+    ledger = all(v["ledger"] for v in mass.values())
     f["6_fluid_mass_1e-10_per_1000"] = {
         "met": (all(v["spin_up"] is not None and v["spin_up"] <= 1e-10 and v["loading"] is not None and
-                    v["loading"] <= 1e-10 for v in mass.values()) if mass else None), "per_run": mass}
+                    v["loading"] <= 1e-10 for v in mass.values()) if mass and ledger else None), "per_run": mass}
+    if mass and not ledger:
+        f["6_fluid_mass_1e-10_per_1000"]["note"] = (
+            "no mass ledger (rows at --monitor-interval > 0): the loading figure includes what the "
+            "covers and uncovers moved; the spin-up's is conservation (no body moves)")
     f["6_resolutions_agree"] = {"met": None, "note": "one resolution per study: run the study at "
                                 "each resolution and compare findings 1, 2 and 4"}
     return f
