@@ -9,4 +9,9 @@ set(sand_sources test_sand_production.cpp test_study.cpp)
 lbdem_add_case(NAME sand_production SOURCES ${sand_sources} LABELS fast TIMEOUT 120
                TARGET verify_sand_production FILTER "SandProduction.*")
 lbdem_add_case(NAME sand_production_study SOURCES ${sand_sources} LABELS slow TIMEOUT 7200
-               TARGET verify_sand_production FILTER "SandStudy.*")
+               TARGET verify_sand_production FILTER "SandStudy.Coarse*")
+# The medium and the paper's resolution (issue 10 item 5), the three strengths at 2.86 Pa/m, and
+# compare.py's table of the three resolutions against findings 1-4 (after the coarse study).
+lbdem_add_case(NAME sand_production_resolutions SOURCES ${sand_sources} LABELS slow TIMEOUT 14400
+               TARGET verify_sand_production FILTER "SandStudy.MediumAndFull*")
+set_tests_properties(sand_production_resolutions PROPERTIES DEPENDS sand_production_study)
