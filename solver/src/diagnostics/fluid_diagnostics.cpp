@@ -93,10 +93,10 @@ Fluid::Moments Fluid::moments() const {
         r[4] = std::max(r[4], u);
         if (!std::isfinite(m.rho) || !(m.rho > 0.0) || !std::isfinite(u)) r[5] = 1.0;
       },
-      [](std::array<double, 6>& t, const std::array<double, 6>& r) {
-        for (int k = 0; k < 4; ++k) t[k] += r[k];
-        t[4] = std::max(t[4], r[4]);
-        t[5] = std::max(t[5], r[5]);
+      [](std::array<double, 6>& sum, const std::array<double, 6>& r) {
+        for (int k = 0; k < 4; ++k) sum[k] += r[k];
+        sum[4] = std::max(sum[4], r[4]);
+        sum[5] = std::max(sum[5], r[5]);
       });
   return Moments{t[1] + t[0], {t[2], t[3]}, t[4], t[5] == 0.0};
 }
