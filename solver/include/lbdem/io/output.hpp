@@ -68,8 +68,8 @@ struct LatticeRowField {
 
 /// ImageData (.vti) with cell spacing dx and origin at the first node centre.
 void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields);
-/// The same file, streamed row by row: at the paper's resolution the text of a snapshot is about
-/// 120 MB, which the whole-text form held twice (its buffer and the string), beside the fields.
+/// The same file, streamed row by row: at the paper's resolution the text of a snapshot is 60 MB,
+/// which the whole-text form held twice (its buffer and the string), beside the fields.
 void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeRowField>& fields);
 
 struct PointField {
