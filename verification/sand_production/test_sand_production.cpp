@@ -213,7 +213,7 @@ TEST(SandProduction, CoarseSpinUpSampledFluxEndsAsTheEveryStepCheck) {
   const auto& q = r.m.at("fluid_flux_x_kg_m2_s");
   const auto& qe = e.m.at("fluid_flux_x_kg_m2_s");
   results().expect("spin-up end: |q_sampled - q_every_step| / |q_every_step|",
-                   std::abs(q[end] - qe[end_e]) / std::abs(qe[end_e]), "spin_up_flux_settled");
+                   std::abs(q[end] - qe[end_e]) / std::abs(qe[end_e]), "spin_up_sampled_flux");
   results().inform("spin-up: flux sample interval", h / dt, "steps");
 }
 

@@ -33,6 +33,18 @@ int study(const std::string& args, const std::string& out) {
                          .c_str());
 }
 
+/// Each finding of `by_mode` ({dt mode: {name: {"met": ...}}}) as an informative row: 1 met, 0 not
+/// met, nan not evaluated, its detail in the note.
+void report_findings(Results& res, const nlohmann::json& by_mode, const std::string& label) {
+  for (const auto& [mode, findings] : by_mode.items())
+    for (const auto& [name, f] : findings.items()) {
+      if (!f.is_object()) continue;  // the seed findings' list of seeds
+      const double met = f["met"].is_boolean() ? (f["met"].get<bool>() ? 1.0 : 0.0) : NAN;
+      res.inform(label + name + " (" + mode + " dt): 1 met, 0 not met, nan not evaluated", met, "",
+                 f.dump().substr(0, 600));
+    }
+}
+
 /// Every run's figures and every finding of a study report, informative; asserted: every run
 /// got through the preparation into the loading.
 void report_study(Results& res, const nlohmann::json& report, const std::string& prefix) {
@@ -52,12 +64,7 @@ void report_study(Results& res, const nlohmann::json& report, const std::string&
   }
   res.record(prefix + "runs through the preparation into the loading", complete, double(report["runs"].size()),
              "all", complete == int(report["runs"].size()));
-  for (const auto& [mode, findings] : report["findings"].items())
-    for (const auto& [name, f] : findings.items()) {
-      const double met = f["met"].is_boolean() ? (f["met"].get<bool>() ? 1.0 : 0.0) : NAN;
-      res.inform(prefix + "finding " + name + " (" + mode + " dt): 1 met, 0 not met, nan not evaluated", met, "",
-                 f.dump().substr(0, 400));
-    }
+  report_findings(res, report["findings"], prefix + "finding ");
 }
 
 TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
@@ -70,14 +77,7 @@ TEST(SandStudy, CoarseSevenRunsAndTheFindings) {
   report_study(res, report, "");
   // The statistical findings over the seed ensemble (seeds.py: three jittered samples, each run at
   // every strength and flow rate through ci/ensemble.py).
-  if (report.contains("seed_findings"))
-    for (const auto& [mode, findings] : report["seed_findings"].items())
-      for (const auto& [name, f] : findings.items()) {
-        if (!f.is_object()) continue;
-        const double met = f["met"].is_boolean() ? (f["met"].get<bool>() ? 1.0 : 0.0) : NAN;
-        res.inform("seed finding " + name + " (" + mode + " dt): 1 met, 0 not met, nan not evaluated", met, "",
-                   f.dump().substr(0, 600));
-      }
+  if (report.contains("seed_findings")) report_findings(res, report["seed_findings"], "seed finding ");
   res.record("seed ensemble evaluated", report.contains("seed_findings") ? 1 : 0, 1, "all",
              report.contains("seed_findings"));
   res.inform(

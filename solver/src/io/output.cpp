@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -139,19 +138,18 @@ void append_values(std::ostringstream& o, const double* v, size_t n) {
   }
   o << "\n";
 }
-template <class T>
 void append_field(std::ostringstream& o, const std::string& name, int components,
-                  const std::vector<T>& values) {
+                  const std::vector<double>& values) {
   const int out_comp = components == 2 ? 3 : components;  // VTK vectors have 3 components
-  o << "<DataArray type=\"" << (sizeof(T) == 4 ? "Float32" : "Float64") << "\" Name=\"" << name
+  o << "<DataArray type=\"Float64\" Name=\"" << name
     << "\" NumberOfComponents=\"" << out_comp << "\" format=\"ascii\">\n";
   if (components == 2) {
-    std::vector<T> v3;
+    std::vector<double> v3;
     v3.reserve(values.size() / 2 * 3);
     for (size_t i = 0; i + 1 < values.size(); i += 2) {
       v3.push_back(values[i]);
       v3.push_back(values[i + 1]);
-      v3.push_back(T(0));
+      v3.push_back(0.0);
     }
     append_values(o, v3.data(), v3.size());
   } else {
@@ -186,17 +184,6 @@ void write_vti(const std::string& path, int nx, int ny, double dx, const std::ve
     }
     o << "</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
   });
-}
-
-void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields) {
-  std::vector<LatticeRowField> rows;
-  for (const auto& f : fields) {
-    const std::size_t width = std::size_t(nx) * std::size_t(f.components);
-    rows.push_back({f.name, f.components, [&f, width](int y, float* out) {
-                      std::copy_n(f.values.begin() + std::ptrdiff_t(width * std::size_t(y)), width, out);
-                    }});
-  }
-  write_vti(path, nx, ny, dx, rows);
 }
 
 void write_vtp_points(const std::string& path, const std::vector<double>& xy,

@@ -25,7 +25,9 @@ void VtkWriter::write(const Simulation& sim, const std::string& tag) {
     const int nx = f.nx();
     // Streamed a row at a time (io::LatticeRowField): the snapshot holds one row of the fields,
     // not the lattice's (at the paper's resolution the whole-field form took the peak memory
-    // from 1.49x to 2.51x the populations, measured; findings.md session 14).
+    // from 1.49x to 2.51x the populations, measured; findings.md session 14). Each field takes its
+    // rows' macroscopic values afresh, three passes over the populations in all: output is rare,
+    // and a kept copy would be the lattice-sized buffer this avoids.
     std::vector<double> rho(static_cast<std::size_t>(nx)), ux(rho), uy(rho);
     auto macros = [&](int y) {
       f.fields_row(y, rho.data(), ux.data(), uy.data());

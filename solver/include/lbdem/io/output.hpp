@@ -51,13 +51,6 @@ class CsvSeries {
   std::vector<std::string> columns_;
 };
 
-/// A named field on the lattice (scalar: 1 component, vector: 2 components, stored as 3 for VTK).
-struct LatticeField {
-  std::string name;
-  int components = 1;
-  std::vector<float> values;  // x fastest, then y; components interleaved
-};
-
 /// A field on the lattice produced a row at a time: row(y, out) writes the nx × components values
 /// of row y to out (components interleaved). The writer never holds more than a row of it.
 struct LatticeRowField {
@@ -66,10 +59,10 @@ struct LatticeRowField {
   std::function<void(int y, float* out)> row;
 };
 
-/// ImageData (.vti) with cell spacing dx and origin at the first node centre.
-void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeField>& fields);
-/// The same file, streamed row by row: at the paper's resolution the text of a snapshot is 60 MB,
-/// which the whole-text form held twice (its buffer and the string), beside the fields.
+/// ImageData (.vti) with cell spacing dx and origin at the first node centre, streamed row by row
+/// (scalar: 1 component, vector: 2, stored as 3 for VTK): at the paper's resolution the text of a
+/// snapshot is 60 MB, which the former whole-text writer held twice (its buffer and the string),
+/// beside whole-lattice copies of the fields.
 void write_vti(const std::string& path, int nx, int ny, double dx, const std::vector<LatticeRowField>& fields);
 
 struct PointField {
